@@ -16,7 +16,8 @@
  *     sheet), or from the Atoms section of a LAMMPS data file.  The
  *     reference centre is the offset (if given) or the first frame's
  *     centroid.  eps = (mean z of the clamped atoms - their reference z) /
- *     (R_r - R_c); force NaN; energies from the positions. */
+ *     (R_r - R_c); energies and the clamp force (-sum of the model's z
+ *     forces on the clamped atoms) from the positions. */
 #include <dirent.h>
 #include <getopt.h>
 #include <glob.h>
@@ -154,8 +155,20 @@ static void energies(const struct dc_sheet *s, const struct dc_ring *ring, const
 	memset(f, 0, 3 * (size_t)s->n * sizeof *f);
 	row->E_stretch = dc_stretch_compute(&s->bonds, x, f);
 	row->E_bend = dc_bend_compute(&s->trip, x, f);
-	row->E_contact = dc_ring_compute(ring, s->n, x, NULL, &row->n_contact,
+	row->E_contact = dc_ring_compute(ring, s->n, x, f, &row->n_contact,
 	                                 &row->max_penetration);
+}
+
+/* The force on the clamp, -sum of the z forces of the model on the clamped
+ * particles: what dcone's steps.csv and LAMMPS's table (minus fz of the
+ * clamp group) report, in a relaxed state and during damped dynamics. */
+static double clamp_force(const struct dc_sheet *s, const double *f)
+{
+	double F = 0.0;
+	for (int i = 0; i < s->n; i++)
+		if (s->clamped[i])
+			F -= f[3 * i + 2];
+	return F;
 }
 
 /* ---- reference positions from a LAMMPS data file ---------------------------- */
@@ -470,6 +483,8 @@ static int analyze(struct analyze *A, const char *out, const char *pattern,
 				row->eps = A->p.eps_max * step / A->p.steps;
 			}
 			energies(A->s, dc_experiment_ring(A->ex), x, f, row);
+			if (pattern)
+				row->force = clamp_force(A->s, f);
 		}
 		rc = obs_step(&A->obs, step, row->eps, row->force, x, err);
 		if (rc == DC_OK)

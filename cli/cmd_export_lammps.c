@@ -51,15 +51,17 @@ static const char usage[] =
 	"  -o, --output DIR        the directory to write (created if missing; its\n"
 	"                          parent must exist)\n"
 	"      --protocol NAME     the deck's default protocol: damped or fire\n"
-	"                          (default damped)\n"
-	"      --pull-speed V      damped: clamp speed [mm/ms = m/s] (default 0.1)\n"
+	"                          (default damped); it sets the parameter protocol\n"
+	"                          (damped or quasistatic), so that the auto values\n"
+	"                          below and contact_ramp are those 'dcone run' uses\n"
+	"      --pull-speed V      damped: clamp speed [mm/ms = m/s] (default: the\n"
+	"                          parameter pull_speed)\n"
 	"      --damping-time T    damped: velocity relaxation time m/gamma of fix\n"
-	"                          viscous [ms] (default 1)\n"
-	"      --density RHO       the sheet's density [g/mm^3] (default 1.39e-3, PET):\n"
-	"                          mass per atom = RHO h (sqrt 3/2) q0^2\n"
-	"      --dt DT             time step [ms] (default: 0.5/omega_max, omega_max a\n"
-	"                          bound on the highest lattice frequency); lowered so\n"
-	"                          that a whole number of MD steps spans one load step\n"
+	"                          viscous [ms] (default: 1/md_damping)\n"
+	"      --density RHO       the sheet's density [g/mm^3]: mass per atom =\n"
+	"                          RHO h (sqrt 3/2) q0^2 (default: the parameter md_mass)\n"
+	"      --dt DT             time step [ms] (default: md_dt); lowered so that a\n"
+	"                          whole number of MD steps spans one load step\n"
 	"      --force             overwrite data.dcone, in.dcone and case.ini in DIR\n"
 	"  -h, --help              show this help\n"
 	"\n"
@@ -163,6 +165,22 @@ static int resolve_params(const struct export_opts *o, struct dc_params *p,
 	int rc = cli_params_apply(p, prov, o->case_path, o->assign, o->nassign, err);
 	if (rc != DC_OK)
 		return rc;
+	/* the deck's protocol is the run's: its auto values (md_*, pull_speed,
+	 * contact_ramp) are those of 'dcone run' with the same protocol, and
+	 * case.ini runs the same experiment in dcone */
+	const int want = o->lo.protocol == DC_LAMMPS_DAMPED ? DC_PROTOCOL_DAMPED
+	                                                   : DC_PROTOCOL_QUASISTATIC;
+	const int ip = dc_params_index("protocol");
+	if (prov->where[ip][0] != '\0' && p->protocol != want) {
+		snprintf(err, DC_ERRLEN, "protocol = %s (from %s) contradicts the deck's protocol "
+		         "%s (--protocol): quasistatic goes with fire, damped with damped",
+		         p->protocol == DC_PROTOCOL_DAMPED ? "damped" : "quasistatic",
+		         prov->where[ip], dc_lammps_protocol_names[o->lo.protocol]);
+		return DC_EINVAL;
+	}
+	if (prov->where[ip][0] == '\0')
+		snprintf(prov->where[ip], DC_WHERE_LEN, "option --protocol");
+	p->protocol = want;
 	return dc_params_resolve(p, prov, err);
 }
 
@@ -242,7 +260,7 @@ int cmd_export_lammps(int argc, char **argv)
 	       dc_lammps_data_file, dc_lammps_deck_file, s->n, s->bonds.n, s->trip.n,
 	       s->n_clamped);
 	printf("damped: dt %.6g ms, %ld MD steps (%ld per load step) at %g mm/ms to d = %g mm\n",
-	       dv.dt, dv.md_steps, dv.md_per_step, o.lo.pull_speed, dv.d_max);
+	       dv.dt, dv.md_steps, dv.md_per_step, dv.pull_speed, dv.d_max);
 	printf("run:    cd %s && lmp -in %s [-var protocol damped|fire]\n", o.dir,
 	       dc_lammps_deck_file);
 	status = CLI_OK;

@@ -134,19 +134,25 @@ int dc_wrinkles_spectrum(int nphi, const double *z, const struct dc_wrinkle_opts
  *
  * Major cones and narrow sectors: a lifted arc is narrow when its half-angle
  * is below narrow_frac times the largest half-angle in the same state, or
- * below narrow_abs.  The narrow sectors seen at large eps (half-angles of a
- * few hundredths of a radian, PHYSICS-NOTES) sit next to cones of several
- * tenths, a ratio of about 1/10; the major cones of one state have similar
- * sizes (the paper: additional cones adopt the size of the first).  So
- * narrow_frac = 1/4 separates them with margin either way; narrow_abs
- * defaults to 0 (set it to 0.1 rad, say, to force an absolute cut).  A
+ * below narrow_abs.  The major cones of one state have similar sizes (the
+ * paper: additional cones adopt the size of the first); the narrow sectors
+ * that open between them at large eps (the paper's "additional, smaller
+ * cones", PHYSICS-NOTES) are much smaller and shallower.  Measured on the
+ * default case (docs/validation.md, a run with a snapshot at every step,
+ * eps 0 to 1): no narrow arc before eps = 0.73; from there on arcs of
+ * half-angle 0.060-0.144 rad, lifted 0.076-0.34 mm, open between the major
+ * cones; in every state the narrow arcs are at most 0.36 of the largest
+ * and the major cones at least 0.74 of it.  narrow_frac = 1/2 sits between
+ * with a factor of 1.4 either way (the earlier 1/4 counted some of those
+ * sectors as cones, N_max 6).  narrow_abs defaults to 0
+ * (set it to 0.1 rad, say, to force an absolute cut).  A
  * single lifted arc is always major. */
 struct dc_cone_opts {
 	double contact_gap_min; /* dc_cones_from_contacts: smallest lifted arc [rad]; default 3 q0 / R_t */
 	double gap_min;     /* dc_cones_from_gap: smallest lifted arc [rad]; default q0 / R_t */
 	double touch;       /* gap profile: the sheet touches where g <= touch [mm]; default h/4 */
 	double lift_min;    /* gap profile: a lifted arc's largest g must exceed this [mm]; default h */
-	double narrow_frac; /* narrow if half-angle < narrow_frac * largest; default 1/4 */
+	double narrow_frac; /* narrow if half-angle < narrow_frac * largest; default 1/2 */
 	double narrow_abs;  /* narrow if half-angle < narrow_abs [rad]; default 0 */
 };
 /* q0 lattice spacing, R_t the ring's centre-line radius [mm], h thickness.

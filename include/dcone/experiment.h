@@ -51,6 +51,8 @@ struct dc_params {
 	double contact_radius; /* contact radius of a sheet particle [mm], auto = q0/2 */
 	int contact_law;       /* enum dc_contact_law */
 	double contact_k;      /* stiffness, auto = (4/3) E sqrt(reach) [N/mm^1.5 Hertz, N/mm Hooke] */
+	double contact_ramp;   /* Hooke: stiffness ramp width [mm]; auto = 0 quasistatic,
+	                          1e-3 * max penetration estimate for damped (params.c) */
 	/* load protocol */
 	double eps_max;        /* final eps = d / (R_r - R_c) */
 	int steps;             /* load steps from 0 to eps_max */

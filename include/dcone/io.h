@@ -265,12 +265,19 @@ struct dc_run_verdict {
 	int unstable_steps;       /* steps whose final Hessian was not positive definite */
 	long total_iterations;
 	double wall_seconds;      /* sum of the steps' seconds */
+	/* a hold (damped protocol): the first row whose clamp height equals the
+	 * previous row's while its time is later; hold_step -1 when none */
+	int hold_step;
+	double hold_eps, hold_time;       /* eps of the held clamp, the hold's length [ms] */
+	double hold_F_before, hold_F_after;  /* force at the hold's start and end [N] */
+	double hold_change;               /* (after - before) / |before| */
 };
 void dc_run_verdict_from_rows(const struct dc_step *rows, int nrows,
                               struct dc_run_verdict *v);
 
 /* summary.json: the summary's numbers (NAN and unknown counts as null), the
- * events, and (v not NULL) the verdict; atomic. */
+ * events, and (v not NULL) the verdict and the hold ("hold": null without
+ * one); atomic. */
 int dc_summary_json_write(const char *path, const struct dc_summary *s,
                           const struct dc_event *ev, int nev,
                           const struct dc_run_verdict *v, char *err);

@@ -41,12 +41,13 @@ extern const char *const dc_lammps_protocol_names[];
  * and no time).  Zero in a field marked auto means: derive it. */
 struct dc_lammps_opts {
 	int protocol;          /* enum dc_lammps_protocol: the deck's default */
-	double density;        /* sheet's mass density [g/mm^3] (1.39e-3, PET) */
-	double pull_speed;     /* damped: clamp speed [mm/ms = m/s] (0.1) */
-	double damping_time;   /* damped: m / gamma of fix viscous [ms] (1) */
-	double dt;             /* time step [ms], auto: 0.5 / omega_max (see
-	                          dc_lammps_derive), then lowered so that a whole
-	                          number of MD steps spans one dcone load step */
+	/* each 0 by default: the value of dcone's damped protocol */
+	double density;        /* sheet's mass density [g/mm^3] (0: md_mass) */
+	double pull_speed;     /* damped: clamp speed [mm/ms = m/s] (0: pull_speed) */
+	double damping_time;   /* damped: m / gamma of fix viscous [ms] (0: 1/md_damping) */
+	double dt;             /* time step [ms] (0: md_dt), then lowered so that a
+	                          whole number of MD steps spans one dcone load step,
+	                          as dcone's damped protocol does */
 	const char *data_name; /* the data file as the deck reads it ("data.dcone") */
 };
 
@@ -64,6 +65,7 @@ struct dc_lammps_derived {
 	                          h/10 (Gershgorin bound over six neighbours) */
 	double dt;             /* time step [ms] */
 	double gamma;          /* fix viscous [g/ms] */
+	double pull_speed;     /* clamp speed [mm/ms] */
 	double span;           /* R_r - R_c [mm] */
 	double d_max;          /* eps_max (R_r - R_c) [mm] */
 	double dd;             /* d_max / steps: one load step [mm] */

@@ -13,7 +13,7 @@ void dc_cone_opts_default(struct dc_cone_opts *o, double q0, double R_t, double 
 	o->gap_min = q0 / R_t;
 	o->touch = h / 4.0;
 	o->lift_min = h;
-	o->narrow_frac = 0.25;
+	o->narrow_frac = 0.5;
 	o->narrow_abs = 0.0;
 }
 

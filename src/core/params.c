@@ -65,6 +65,9 @@ static const struct dc_param_info table[] = {
 	{ "contact_k", DC_PARAM_DOUBLE, F(contact_k), "N/mm | N/mm^1.5", "auto", 0,
 	  "(4/3) E reach hooke, (4/3) E sqrt(reach) hertz",
 	  DC_RULE_POSITIVE, NULL, "ring contact stiffness (N/mm for hooke, N/mm^1.5 for hertz)" },
+	{ "contact_ramp", DC_PARAM_DOUBLE, F(contact_ramp), "mm", "auto", 0,
+	  "1e-5 h damped, 0 (none) quasistatic", DC_RULE_NONNEG, NULL,
+	  "hooke: the stiffness ramps from 0 to contact_k over this penetration (0 = auto)" },
 	/* load protocol */
 	{ "eps_max", DC_PARAM_DOUBLE, F(eps_max), "-", "1", 1, NULL, DC_RULE_POSITIVE, NULL,
 	  "final packing parameter eps = d / (R_r - R_c)" },
@@ -794,6 +797,16 @@ static int resolve(struct dc_params *p, struct dc_params_prov *prov, char *err)
 		             : 4.0 / 3.0 * p->E * reach;
 		if (prov)
 			prov->derived[ik] = 1;
+	}
+	/* velocity Verlet at a stiffness step keeps a particle at the contact's
+	 * edge chattering under damping (docs/model.md); a ramp of 1e-5 h is
+	 * resolved once the chatter's amplitude falls below it and moves the
+	 * equilibrium by ramp/2.  Newton needs none. */
+	if (p->contact_ramp == 0.0 && p->protocol == DC_PROTOCOL_DAMPED &&
+	    p->contact_law == DC_CONTACT_HOOKE) {
+		p->contact_ramp = 1e-5 * p->h;
+		if (prov)
+			prov->derived[ROW(contact_ramp)] = 1;
 	}
 	if (p->max_step == 0.0) {
 		p->max_step = p->q0;

@@ -2,7 +2,11 @@
  * torus about the z axis (centre-line radius R_t at height z_t).  With r the
  * distance of a particle from the centre-line and delta = reach - r > 0:
  *   Hooke:  E = (k/2) delta^2          [mJ], k in N/mm
- *   Hertz:  E = (2/5) k delta^(5/2)    [mJ], k in N/mm^1.5 */
+ *   Hertz:  E = (2/5) k delta^(5/2)    [mJ], k in N/mm^1.5
+ * Hooke with a ramp w > 0 (forces.h): the stiffness grows linearly from 0
+ * to k over 0 < delta < w, so that it is continuous at first contact:
+ *   delta < w:   E = k delta^3 / (6 w)
+ *   delta >= w:  E = (k/2) (delta - w/2)^2 + k w^2 / 24 */
 #include <math.h>
 
 #include "core/parallel.h"
@@ -17,6 +21,18 @@ static inline double contact_law(const struct dc_ring *r, double delta,
 		*d1 = r->k * delta * sq;
 		*d2 = 1.5 * r->k * sq;
 		return 0.4 * r->k * delta * delta * sq;
+	}
+	const double w = r->ramp;
+	if (w > 0.0) {
+		if (delta < w) {
+			*d1 = 0.5 * r->k * delta * delta / w;
+			*d2 = r->k * delta / w;
+			return r->k * delta * delta * delta / (6.0 * w);
+		}
+		const double e = delta - 0.5 * w;
+		*d1 = r->k * e;
+		*d2 = r->k;
+		return 0.5 * r->k * e * e + r->k * w * w / 24.0;
 	}
 	*d1 = r->k * delta;
 	*d2 = r->k;

@@ -20,9 +20,11 @@ void dc_lammps_opts_defaults(struct dc_lammps_opts *o)
 {
 	memset(o, 0, sizeof *o);
 	o->protocol = DC_LAMMPS_DAMPED;
-	o->density = 1.39e-3;      /* PET (Mylar), 1.39 g/cm^3 */
-	o->pull_speed = 0.1;       /* 0.1 m/s */
-	o->damping_time = 1.0;
+	/* 0: the value dcone's damped protocol uses (md_mass, pull_speed,
+	 * md_damping, md_dt of the resolved parameters) */
+	o->density = 0.0;
+	o->pull_speed = 0.0;
+	o->damping_time = 0.0;
 	o->dt = 0.0;
 	o->data_name = dc_lammps_data_file;
 }
@@ -102,18 +104,19 @@ int dc_lammps_derive(const struct dc_params *p, const struct dc_sheet *s,
 		snprintf(err, DC_ERRLEN, "protocol = %d must be damped or fire", o->protocol);
 		return DC_EINVAL;
 	}
-	if (!(o->density > 0) || !isfinite(o->density))
-		return bad_opt(err, "density", o->density, "> 0 (g/mm^3)");
-	if (!(o->pull_speed > 0) || !isfinite(o->pull_speed))
-		return bad_opt(err, "pull speed", o->pull_speed, "> 0 (mm/ms)");
-	if (!(o->damping_time > 0) || !isfinite(o->damping_time))
-		return bad_opt(err, "damping time", o->damping_time, "> 0 (ms)");
+	if (!(o->pull_speed >= 0) || !isfinite(o->pull_speed))
+		return bad_opt(err, "pull speed", o->pull_speed, ">= 0 (mm/ms; 0: pull_speed)");
+	if (!(o->damping_time >= 0) || !isfinite(o->damping_time))
+		return bad_opt(err, "damping time", o->damping_time, ">= 0 (ms; 0: 1/md_damping)");
+	if (!(o->density >= 0) || !isfinite(o->density))
+		return bad_opt(err, "density", o->density, ">= 0 (g/mm^3; 0: md_mass)");
 	if (!(o->dt >= 0) || !isfinite(o->dt))
 		return bad_opt(err, "dt", o->dt, ">= 0 (ms; 0: auto)");
 
 	memset(dv, 0, sizeof *dv);
 	const double q0 = s->bonds.q0;
-	dv->mass = o->density * p->h * sqrt(3.0) / 2.0 * q0 * q0;
+	dv->mass = o->density > 0 ? o->density * p->h * sqrt(3.0) / 2.0 * q0 * q0 : p->md_mass;
+	dv->pull_speed = o->pull_speed > 0 ? o->pull_speed : p->pull_speed;
 	dv->K_bond = s->bonds.k;
 	dv->r0 = q0;
 	dv->K_angle = s->trip.k;
@@ -125,20 +128,20 @@ int dc_lammps_derive(const struct dc_params *p, const struct dc_sheet *s,
 	dv->span = p->R_r - p->R_c;
 	dv->d_max = p->eps_max * dv->span;
 	dv->dd = dv->d_max / p->steps;
-	const double dt_want = o->dt > 0 ? o->dt : 0.5 / dv->omega_max;
+	const double dt_want = o->dt > 0 ? o->dt : p->md_dt;
 	/* a whole number of MD steps per load step, so the damped table's rows
 	 * fall on dcone's load steps: lower dt to fit */
-	const double n_per = ceil(dv->dd / (o->pull_speed * dt_want) * (1.0 - 1e-12));
+	const double n_per = ceil(dv->dd / (dv->pull_speed * dt_want) * (1.0 - 1e-12));
 	if (n_per > 1e15 / p->steps) {
 		snprintf(err, DC_ERRLEN, "the damped run would take %.3g MD steps (pull speed "
 		         "%g mm/ms, dt %g ms): raise the pull speed", n_per * p->steps,
-		         o->pull_speed, dt_want);
+		         dv->pull_speed, dt_want);
 		return DC_EINVAL;
 	}
 	dv->md_per_step = n_per < 1 ? 1 : (long)n_per;
-	dv->dt = dv->dd / (o->pull_speed * (double)dv->md_per_step);
+	dv->dt = dv->dd / (dv->pull_speed * (double)dv->md_per_step);
 	dv->md_steps = dv->md_per_step * p->steps;
-	dv->gamma = dv->mass / o->damping_time;
+	dv->gamma = o->damping_time > 0 ? dv->mass / o->damping_time : dv->mass * p->md_damping;
 	const long frames_every = p->dump_every > 0 ? p->dump_every
 	                          : (p->steps >= 10 ? p->steps / 10 : 1);
 	dv->dump_every = dv->md_per_step * frames_every;
@@ -301,6 +304,15 @@ static const char *const ring_hooke[] = {
 	NULL
 };
 
+static const char *const ring_hooke_ramp[] = {
+	"# Hooke with a ramp w: E = k delta^3/(6w), phi' = k delta^2/(2w) for delta < w,",
+	"# then E = (k/2)(delta - w/2)^2 + k w^2/24, phi' = k (delta - w/2)",
+	"variable ring_phi1 string ((${ring_del}<${ramp})*${ring_del}*${ring_del}/(2*${ramp})+(${ring_del}>=${ramp})*(${ring_del}-0.5*${ramp}))",
+	"variable ring_fn   string (${k_contact}*${ring_phi1}/(${ring_dist}+1e-300))",
+	"variable ring_e    atom ${k_contact}*((${ring_del}<${ramp})*${ring_del}^3/(6*${ramp})+(${ring_del}>=${ramp})*(0.5*(${ring_del}-0.5*${ramp})^2+${ramp}*${ramp}/24))",
+	NULL
+};
+
 static const char *const deck_common[] = {
 	"variable ring_fx   atom ${ring_fn}*${ring_u}*x/(${ring_s}+1e-300)",
 	"variable ring_fy   atom ${ring_fn}*${ring_u}*y/(${ring_s}+1e-300)",
@@ -429,13 +441,18 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 	var_d(f, "reach", r->reach, "ring_lip + contact_radius [mm]");
 	var_d(f, "k_contact", r->k, r->law == DC_CONTACT_HERTZ ? "contact_k [N/mm^1.5]"
 	                                                      : "contact_k [N/mm]");
+	if (r->law == DC_CONTACT_HOOKE && r->ramp > 0)
+		var_d(f, "ramp", r->ramp, "contact_ramp [mm]");
 	fprintf(f, "# load\n");
 	var_d(f, "span", dv->span, "R_r - R_c [mm]: eps = d / span");
 	var_d(f, "d_max", dv->d_max, "eps_max span: the final clamp height [mm]");
 	var_l(f, "load_steps", p->steps, "dcone's steps");
 	var_d(f, "dd", dv->dd, "d_max / load_steps [mm]");
-	fprintf(f, "# dynamics (mass = density h (sqrt 3/2) q0^2, density %.17g g/mm^3)\n",
-	        c->o->density);
+	if (c->o->density > 0)
+		fprintf(f, "# dynamics (mass = density h (sqrt 3/2) q0^2, density %.17g g/mm^3)\n",
+		        c->o->density);
+	else
+		fprintf(f, "# dynamics (mass = dcone's md_mass)\n");
 	var_d(f, "mass", dv->mass, "per atom [g]");
 	var_d(f, "dt", dv->dt, "time step [ms]");
 	fprintf(f, "#   (omega_max <= %.6g 1/ms: dt omega_max = %.3g)\n", dv->omega_max,
@@ -443,7 +460,7 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 	var_d(f, "comm_cutoff", dv->comm_cutoff, "ghost-atom cutoff, 3 q0 [mm]");
 	var_d(f, "skin", dv->skin, "neighbour skin, q0/2 [mm]");
 	fprintf(f, "# damped protocol\n");
-	var_d(f, "pull_speed", c->o->pull_speed, "clamp speed [mm/ms = m/s]");
+	var_d(f, "pull_speed", dv->pull_speed, "clamp speed [mm/ms = m/s]");
 	var_d(f, "gamma", dv->gamma, "fix viscous [g/ms] = mass / damping time");
 	fprintf(f, "#   (damping time m/gamma = %.6g ms)\n", dv->mass / dv->gamma);
 	var_l(f, "md_per_step", dv->md_per_step, "MD steps per load step dd: table rows");
@@ -458,7 +475,9 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 	      "load steps between snapshots");
 
 	lines(f, deck_setup);
-	lines(f, r->law == DC_CONTACT_HERTZ ? ring_hertz : ring_hooke);
+	lines(f, r->law == DC_CONTACT_HERTZ ? ring_hertz
+	         : r->ramp > 0              ? ring_hooke_ramp
+	                                    : ring_hooke);
 	lines(f, deck_common);
 	return DC_OK;
 }

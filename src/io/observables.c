@@ -157,6 +157,19 @@ void dc_run_verdict_from_rows(const struct dc_step *rows, int nrows,
 		v->wall_seconds += rows[k].seconds;
 	}
 	v->all_converged = nrows > 0 && v->converged_steps == nrows;
+	v->hold_step = -1;
+	v->hold_eps = v->hold_time = v->hold_F_before = v->hold_F_after = NAN;
+	v->hold_change = NAN;
+	for (int k = 1; k < nrows; k++)
+		if (rows[k].d == rows[k - 1].d && rows[k].time > rows[k - 1].time) {
+			v->hold_step = rows[k].step;
+			v->hold_eps = rows[k].eps;
+			v->hold_time = rows[k].time - rows[k - 1].time;
+			v->hold_F_before = rows[k - 1].force;
+			v->hold_F_after = rows[k].force;
+			v->hold_change = (rows[k].force - rows[k - 1].force) / fabs(rows[k - 1].force);
+			break;
+		}
 }
 
 /* A double as exact text (%.17g), or null when not finite. */
@@ -228,6 +241,18 @@ int dc_summary_json_write(const char *path, const struct dc_summary *s,
 		ok = ok && add_int(o, "unstable_steps", v->unstable_steps, 1);
 		ok = ok && add_int(o, "total_iterations", v->total_iterations, 1);
 		ok = ok && add_num(o, "wall_seconds", v->wall_seconds);
+		if (v->hold_step < 0) {
+			ok = ok && cJSON_AddNullToObject(o, "hold") != NULL;
+		} else {
+			cJSON *hj = cJSON_AddObjectToObject(o, "hold");
+			ok = ok && hj;
+			ok = ok && add_int(hj, "step", v->hold_step, 1);
+			ok = ok && add_num(hj, "eps", v->hold_eps);
+			ok = ok && add_num(hj, "time", v->hold_time);
+			ok = ok && add_num(hj, "force_before", v->hold_F_before);
+			ok = ok && add_num(hj, "force_after", v->hold_F_after);
+			ok = ok && add_num(hj, "change", v->hold_change);
+		}
 	}
 	char *text = ok ? cJSON_Print(o) : NULL;
 	cJSON_Delete(o);

@@ -131,6 +131,7 @@ int dc_experiment_create(struct dc_experiment **exp, const struct dc_params *p, 
 	ex->ring.reach = reach;
 	ex->ring.k = p->contact_k;
 	ex->ring.law = (enum dc_contact_law)p->contact_law;
+	ex->ring.ramp = p->contact_law == DC_CONTACT_HOOKE ? p->contact_ramp : 0.0;
 	ex->model.sheet = &ex->sheet;
 	ex->model.ring = &ex->ring;
 	ex->model.fixed = ex->sheet.clamped;

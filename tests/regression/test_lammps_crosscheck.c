@@ -431,8 +431,10 @@ static int last_row(const char *path, double *v, int ncol)
 	return rows;
 }
 
-/* Exports the small experiment with contact law `law` into dir. */
-static struct dc_experiment *export_small(const char *dir, int law, struct dc_params *p)
+/* Exports the small experiment with contact law `law` (and Hooke's ramp,
+ * 0: none) into dir. */
+static struct dc_experiment *export_small(const char *dir, int law, double ramp,
+                                          struct dc_params *p)
 {
 	char err[DC_ERRLEN] = "";
 	dc_params_defaults(p);
@@ -447,6 +449,7 @@ static struct dc_experiment *export_small(const char *dir, int law, struct dc_pa
 	p->fire_max_iter = 1500;
 	p->contact_law = law;
 	p->contact_k = 0;      /* auto, for the law */
+	p->contact_ramp = ramp;
 	if (dc_params_resolve(p, NULL, err) != DC_OK)
 		fail_msg("%s", err);
 	struct dc_experiment *ex;
@@ -493,10 +496,12 @@ static void check_fire(const char *dir, const struct dc_experiment *ex, const ch
 	              "contacts %d (LAMMPS %g), residual %.3g N after %g iterations\n",
 	              law, p->steps, d, row[1], F, row[3], Es, Eb, Ec, row[4], row[5], row[6],
 	              nc, row[7], row[8], row[9]);
+	print_message("  largest penetration %.3g mm, ramp %.3g mm\n", pen, ring->ramp);
 	print_message("  relative differences: d %.2e, F %.2e, E_s %.2e, E_b %.2e, E_c %.2e\n",
 	              rel(d, row[1]), rel(F, row[3]), rel(Es, row[4]), rel(Eb, row[5]),
 	              rel(Ec, row[6]));
 	assert_true(nc > 0);
+	assert_true(pen > ring->ramp);
 	assert_int_equal(nc, (int)row[7]);
 	assert_true(rel(d, row[1]) < TOL && fabs(d - dc_experiment_d(p, p->steps)) < 1e-12);
 	assert_true(rel(F, row[3]) < TOL);
@@ -516,14 +521,17 @@ static void test_exported_deck_runs(void **state)
 	}
 	struct dc_params p;
 	char err[DC_ERRLEN] = "", path[PATHLEN], sub[512];
-	static const int laws[2] = { DC_CONTACT_HERTZ, DC_CONTACT_HOOKE };
-	static const char *const law_name[2] = { "hertz", "hooke" };
+	/* hooke-ramp: a ramp of 3e-5 mm, below the largest penetration at the
+	 * last step (asserted in check_fire), so both of its pieces are used */
+	static const int laws[3] = { DC_CONTACT_HERTZ, DC_CONTACT_HOOKE, DC_CONTACT_HOOKE };
+	static const double ramps[3] = { 0.0, 0.0, 3e-5 };
+	static const char *const law_name[3] = { "hertz", "hooke", "hooke-ramp" };
 
-	for (int l = 0; l < 2; l++) {
+	for (int l = 0; l < 3; l++) {
 		snprintf(sub, sizeof sub, "%.400s/%.16s", dir, law_name[l]);
 		if (dc_io_mkdir(sub, err) != DC_OK)
 			fail_msg("%s", err);
-		struct dc_experiment *ex = export_small(sub, laws[l], &p);
+		struct dc_experiment *ex = export_small(sub, laws[l], ramps[l], &p);
 		if (l == 0) {
 			/* damped: a few hundred MD steps; the table and the dump */
 			run_lmp(sub, "", "in.dcone", "-var md_steps 400 -var md_per_step 100");

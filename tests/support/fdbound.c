@@ -100,7 +100,9 @@ void fdb_ring(struct fdb *b, const struct dc_ring *r, const double *x, double h)
 		double u = s - r->R_t, w = p[2] - r->z_t;
 		double dist = hypot(u, w);
 		double delta = r->reach - dist;
-		if (fabs(delta) < 2.0 * h) {
+		/* the stencil must not straddle first contact nor, with a ramp,
+		 * the end of the ramp (the third derivative jumps there) */
+		if (fabs(delta) < 2.0 * h || (r->ramp > 0 && fabs(delta - r->ramp) < 2.0 * h)) {
 			b->skip[i] = 1;
 			b->nskip++;
 			continue;
@@ -116,6 +118,20 @@ void fdb_ring(struct fdb *b, const struct dc_ring *r, const double *x, double h)
 			p2 = 1.5 * k * sqrt(dh);
 			p3 = 0.75 * k / sqrt(dl);
 			p4 = 0.375 * k / pow(dl, 1.5);
+		} else if (r->ramp > 0 && delta < r->ramp) {
+			const double wr = r->ramp;
+			E = k * delta * delta * delta / (6.0 * wr);
+			p1 = 0.5 * k * dh * dh / wr;
+			p2 = k * dh / wr;
+			p3 = k / wr;
+			p4 = 0.0;
+		} else if (r->ramp > 0) {
+			const double wr = r->ramp;
+			E = 0.5 * k * (delta - 0.5 * wr) * (delta - 0.5 * wr) + k * wr * wr / 24.0;
+			p1 = k * (dh - 0.5 * wr);
+			p2 = k;
+			p3 = 0.0;
+			p4 = 0.0;
 		} else {
 			E = 0.5 * k * delta * delta;
 			p1 = k * dh;

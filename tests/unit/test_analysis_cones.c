@@ -204,7 +204,7 @@ static void test_contacts_edge_cases(void **state)
 static void test_contact_mask(void **state)
 {
 	struct fixture *f = *state;
-	struct dc_ring ring = { R_T, REACH, REACH, 100, DC_CONTACT_HERTZ };
+	struct dc_ring ring = { R_T, REACH, REACH, 100, DC_CONTACT_HERTZ, 0.0 };
 	struct tu_rng rng;
 	tu_rng_seed(&rng, 5);
 	double *x = malloc(3 * (size_t)f->s.n * sizeof *x);
@@ -297,7 +297,7 @@ static void test_gap_synthetic(void **state)
 static void test_gap_profile_sheet(void **state)
 {
 	struct fixture *f = *state;
-	struct dc_ring ring = { R_T, REACH, REACH, 1, DC_CONTACT_HERTZ };
+	struct dc_ring ring = { R_T, REACH, REACH, 1, DC_CONTACT_HERTZ, 0.0 };
 	for (int i = 0; i < f->s.n; i++) {
 		double phi = atan2(f->x[3 * i + 1], f->x[3 * i]);
 		f->x[3 * i + 2] = 0;

@@ -1,6 +1,7 @@
 /* Damped dynamics (src/solve/damped.c) and the damped protocol of the
  * experiment, on a small sheet (R_p = 6, R_r = 4, R_c = 2, h = 0.05 mm,
- * q0 = 0.5 mm, about 500 particles, Hertz contact: see small_params):
+ * q0 = 0.5 mm, about 500 particles; (a) and (b) for both contact laws,
+ * Hooke with its auto ramp for damped runs and Hertz: see small_params):
  *
  * (a) without damping and with the clamp held, velocity Verlet conserves
  *     E_pot + E_kin up to its O(dt^2) error: the largest deviation over a
@@ -31,7 +32,7 @@
 #include "dcone/minimize.h"
 #include "dcone/params.h"
 
-static void small_params(struct dc_params *p)
+static void small_params(struct dc_params *p, int law)
 {
 	char err[DC_ERRLEN];
 	dc_params_defaults(p);
@@ -44,12 +45,14 @@ static void small_params(struct dc_params *p)
 	p->protocol = DC_PROTOCOL_DAMPED;
 	p->threads = 1;
 	p->dump_every = 0;
-	/* Hertz: its stiffness grows from 0 at first contact.  Hooke's jumps
-	 * from 0 to k there, and velocity Verlet then loses its O(dt^2)
-	 * energy error (measured: the drift falls only 1.5x from dt to dt/2)
-	 * and a particle at the contact's edge keeps chattering under damping
-	 * (residual 6e-3 N after a 2 ms hold): see docs/model.md. */
-	p->contact_law = DC_CONTACT_HERTZ;
+	/* Both laws have a stiffness continuous at first contact: Hertz's grows
+	 * from 0 as delta^(1/2); Hooke's ramps from 0 to k over contact_ramp
+	 * (auto 1e-5 h for damped runs).  A plain Hooke step (no ramp) makes
+	 * velocity Verlet lose its O(dt^2) energy error (measured: the drift
+	 * falls only 1.5x from dt to dt/2) and keeps a particle at the contact's
+	 * edge chattering under damping (residual 5e-4 N after an 8 ms hold):
+	 * see docs/model.md. */
+	p->contact_law = law;
 	if (dc_params_resolve(p, NULL, err) != DC_OK)
 		fail_msg("%s", err);
 }
@@ -102,11 +105,10 @@ static double energy_drift(const struct dc_model *m, double mass, double dt, dou
 	return worst;
 }
 
-static void test_energy_conservation(void **state)
+static void energy_conservation(int law)
 {
-	(void)state;
 	struct dc_params p;
-	small_params(&p);
+	small_params(&p, law);
 	struct dc_experiment *ex = make(&p);
 	struct dc_step st;
 	step(ex, &st);
@@ -208,12 +210,11 @@ static double lambda_min(const struct dc_model *m, const double *x)
 	return 1.0 / mu;
 }
 
-static void test_hold_converges_to_equilibrium(void **state)
+static void hold_converges_to_equilibrium(int law)
 {
-	(void)state;
 	char err[DC_ERRLEN];
 	struct dc_params p;
-	small_params(&p);
+	small_params(&p, law);
 	p.steps = 1;
 	p.hold_time = 2.0;   /* ms: about 15 / omega_min here */
 	struct dc_experiment *ex = make(&p);
@@ -267,7 +268,7 @@ static void test_rows(void **state)
 {
 	(void)state;
 	struct dc_params p;
-	small_params(&p);
+	small_params(&p, DC_CONTACT_HOOKE);
 	struct dc_experiment *ex = make(&p);
 	assert_int_equal(dc_experiment_hold_step(&p), -1);
 	assert_int_equal(dc_experiment_last_step(&p), p.steps);
@@ -292,12 +293,38 @@ static void test_rows(void **state)
 	assert_int_equal(dc_experiment_hold_step(&p), -1);
 }
 
+static void test_energy_conservation_hooke(void **state)
+{
+	(void)state;
+	energy_conservation(DC_CONTACT_HOOKE);
+}
+
+static void test_energy_conservation_hertz(void **state)
+{
+	(void)state;
+	energy_conservation(DC_CONTACT_HERTZ);
+}
+
+static void test_hold_hooke(void **state)
+{
+	(void)state;
+	hold_converges_to_equilibrium(DC_CONTACT_HOOKE);
+}
+
+static void test_hold_hertz(void **state)
+{
+	(void)state;
+	hold_converges_to_equilibrium(DC_CONTACT_HERTZ);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_rows),
-		cmocka_unit_test(test_energy_conservation),
-		cmocka_unit_test(test_hold_converges_to_equilibrium),
+		cmocka_unit_test(test_energy_conservation_hooke),
+		cmocka_unit_test(test_energy_conservation_hertz),
+		cmocka_unit_test(test_hold_hooke),
+		cmocka_unit_test(test_hold_hertz),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -42,8 +42,11 @@ static const double AMP = 0.2; /* random displacement amplitude [q0] */
 static const uint64_t SEEDS[] = { 11, 22, 33 };
 enum { NCONF = sizeof SEEDS / sizeof SEEDS[0] };
 
-enum term_kind { T_STRETCH, T_BEND, T_RING_HOOKE, T_RING_HERTZ };
-static const char *const term_name[] = { "stretch", "bend", "ring/Hooke", "ring/Hertz" };
+/* ring/Hooke-ramp: Hooke with contact_ramp = 0.3 reach, so that the
+ * penetrations (0 to about 0.7 reach, place_ring) fall on both pieces */
+enum term_kind { T_STRETCH, T_BEND, T_RING_HOOKE, T_RING_HERTZ, T_RING_RAMP };
+static const char *const term_name[] = { "stretch", "bend", "ring/Hooke", "ring/Hertz",
+                                         "ring/Hooke-ramp" };
 
 struct fixture {
 	struct dc_sheet s;
@@ -93,8 +96,9 @@ static void term_bounds(const struct term *T, const double *x, struct fdb *b)
 static struct term make_term(enum term_kind kind, int conf)
 {
 	struct term T = { .kind = kind, .ring = NULL };
-	if (kind == T_RING_HOOKE || kind == T_RING_HERTZ) {
+	if (kind == T_RING_HOOKE || kind == T_RING_HERTZ || kind == T_RING_RAMP) {
 		fx.ring[conf].law = kind == T_RING_HERTZ ? DC_CONTACT_HERTZ : DC_CONTACT_HOOKE;
+		fx.ring[conf].ramp = kind == T_RING_RAMP ? 0.3 * fx.ring[conf].reach : 0.0;
 		T.ring = &fx.ring[conf];
 	}
 	return T;
@@ -610,7 +614,8 @@ static void test_model_energy_only(void **state)
 	cmocka_unit_test_prestate(fn, (void *)(intptr_t)T_STRETCH),            \
 	cmocka_unit_test_prestate(fn, (void *)(intptr_t)T_BEND),               \
 	cmocka_unit_test_prestate(fn, (void *)(intptr_t)T_RING_HOOKE),         \
-	cmocka_unit_test_prestate(fn, (void *)(intptr_t)T_RING_HERTZ)
+	cmocka_unit_test_prestate(fn, (void *)(intptr_t)T_RING_HERTZ),         \
+	cmocka_unit_test_prestate(fn, (void *)(intptr_t)T_RING_RAMP)
 
 int main(void)
 {
