@@ -45,10 +45,32 @@ check "analyze: figures" [ -s r/analysis/figures/top_height.png ]
 	fail "analyze --dump failed: $(cat err)"
 check "analyze --dump: same observables" \
 	[ "$(obs r/steps.csv | cut -d, -f2-)" = "$(obs d/steps.csv | cut -d, -f2-)" ]
-# forces are unknown in a dump and eps comes from the clamp's height: the
-# steps, counts and new cones of the events compare
+# eps comes from the clamp's height and the force from the positions (the
+# model's z forces on the clamped atoms): the steps, counts and new cones of
+# the events compare exactly
 check "analyze --dump: same events" \
 	[ "$(cut -d, -f1,5- r/events.csv)" = "$(cut -d, -f1,5- d/events.csv)" ]
+# column $2 of steps.csv $1, by name
+col() { awk -F, -v k="$2" 'NR==1{for(i=1;i<=NF;i++)c[$i]=i; next} {print $c[k]}' "$1"; }
+# close A B COL [FIRST]: column COL of A (from its data row FIRST on) and of
+# B agree to 1e-12 relative (or 1e-15 at zero): the same sums over the same
+# bonds at the same %.17g positions, so round-off at most
+close() { paste -d' ' <(col "$1" "$3" | sed -n "${4:-1},\$p") <(col "$2" "$3") |
+	awk '{ d = $1 - $2; if (d < 0) d = -d; s = ($1 < 0 ? -$1 : $1);
+	       if (d > 1e-12 * s + 1e-15) { print "row " NR ": " $1 " vs " $2; bad = 1 } }
+	     END { exit bad }'; }
+check "analyze --dump: the clamp force from the positions is the run's" close r/steps.csv d/steps.csv force
+check "analyze --dump: eps from the clamp's height" close r/steps.csv d/steps.csv eps
+
+# --data: the reference lattice from a LAMMPS data file (export-lammps's
+# flat sheet), so the dumps need not start with the flat sheet
+"$DCONE_BIN" export-lammps "${geom[@]}" eps_max=0.16 steps=8 -o lmp >out 2>err ||
+	fail "export-lammps failed: $(cat err)"
+"$DCONE_BIN" analyze --dump 'r/snapshots/step_00000[2-8].dump' --data lmp/data.dcone \
+	"${geom[@]}" -o dd >out 2>err || fail "analyze --dump --data failed: $(cat err)"
+check "analyze --dump --data: the observables of steps 2-8" \
+	[ "$(obs r/steps.csv | sed -n '4,$p' | cut -d, -f2-)" = "$(obs dd/steps.csv | sed -n '2,$p' | cut -d, -f2-)" ]
+check "analyze --dump --data: the forces of steps 2-8" close r/steps.csv dd/steps.csv force 3
 
 rm -f r/figures/*.png
 "$DCONE_BIN" plot r >out 2>err || fail "plot failed: $(cat err)"
