@@ -109,6 +109,17 @@ struct run_opts {
 	int nassign;
 };
 
+/* Where a session's wall time went [s]: the solver's phases (summed over
+ * the steps' dc_step.t) and the output written after every step. */
+struct phase_times {
+	struct dc_newton_times solver;
+	long factorizations;
+	double steps;            /* dc_experiment_next, all of it */
+	double observe;          /* obs_step: wrinkles, cones, events */
+	double write;            /* steps.csv, tables, snapshots, checkpoint */
+	double figures;          /* the PNG figures at the end */
+};
+
 struct run {
 	const struct run_opts *o;
 	char path[RF_COUNT][4096];
@@ -126,6 +137,7 @@ struct run {
 	int progress;            /* 1: an updating line on stderr */
 	int progress_shown;      /* 1: that line is on screen now */
 	double t_start;
+	struct phase_times pt;   /* this session's wall time by phase */
 };
 
 static double now_seconds(void)
@@ -547,6 +559,43 @@ static void log_step(struct run *r, const struct dc_step *st)
 	if (r->p.protocol == DC_PROTOCOL_DAMPED)
 		dc_log_printf(r->log, "step %d: t %.9g ms E_kin %.6g mJ", st->step, st->time,
 		              st->E_kin);
+	else if (r->p.solver == DC_SOLVER_NEWTON && st->step > 0)
+		dc_log_printf(r->log, "step %d: time by phase: %d evaluations %.3f s, %d Hessians "
+		              "%.3f s, %d factorizations %.3f s, %d solves %.3f s", st->step,
+		              st->t.n_eval, st->t.eval, st->t.n_hessian, st->t.hessian,
+		              st->factorizations, st->t.factor, st->t.n_solve, st->t.solve);
+}
+
+/* Adds step st's solver times to the session's. */
+static void add_phase_times(struct phase_times *pt, const struct dc_step *st)
+{
+	pt->solver.eval += st->t.eval;
+	pt->solver.hessian += st->t.hessian;
+	pt->solver.factor += st->t.factor;
+	pt->solver.solve += st->t.solve;
+	pt->solver.n_eval += st->t.n_eval;
+	pt->solver.n_hessian += st->t.n_hessian;
+	pt->solver.n_solve += st->t.n_solve;
+	pt->factorizations += st->factorizations;
+	pt->steps += st->seconds;
+}
+
+/* The session's time by phase, as one line (log.txt and the summary). */
+static void fmt_phase_times(const struct run *r, char *buf, size_t len)
+{
+	const struct phase_times *pt = &r->pt;
+	const struct dc_newton_times *t = &pt->solver;
+	double rest = pt->steps - t->eval - t->hessian - t->factor - t->solve;
+	if (r->p.protocol == DC_PROTOCOL_QUASISTATIC && r->p.solver == DC_SOLVER_NEWTON)
+		snprintf(buf, len, "solver %.2f s (evaluations %.2f s [%d], Hessians %.2f s [%d], "
+		         "factorizations %.2f s [%ld], solves %.2f s [%d], rest %.2f s); "
+		         "observables %.2f s, output %.2f s, figures %.2f s",
+		         pt->steps, t->eval, t->n_eval, t->hessian, t->n_hessian, t->factor,
+		         pt->factorizations, t->solve, t->n_solve, rest, pt->observe, pt->write,
+		         pt->figures);
+	else
+		snprintf(buf, len, "solver %.2f s; observables %.2f s, output %.2f s, figures %.2f s",
+		         pt->steps, pt->observe, pt->write, pt->figures);
 }
 
 /* ---- the run -------------------------------------------------------------- */
@@ -570,6 +619,9 @@ static void print_summary(const struct run *r)
 		       r->rows[kh].force + 0.0, r->rows[kh + 1].force + 0.0,
 		       r->rows[kh + 1].time - r->rows[kh].time, r->rows[kh].eps);
 	printf("iterations   %ld\n", iters);
+	char phases[512];
+	fmt_phase_times(r, phases, sizeof phases);
+	printf("time         %s%s\n", phases, r->first_step > 0 ? " (this session)" : "");
 	if (r->first_step > 0)
 		printf("wall time    %s (this session, resumed at step %d)\n", wall, r->first_step);
 	else
@@ -830,12 +882,17 @@ static int run_steps(struct run *r)
 			return CLI_FAIL;
 		}
 		r->rows[r->nrows++] = st;
+		add_phase_times(&r->pt, &st);
+		double t0 = now_seconds();
 		rc = obs_step(&r->obs, st.step, st.eps, st.force, dc_experiment_positions(r->ex), err);
+		double t1 = now_seconds();
+		r->pt.observe += t1 - t0;
 		if (rc != DC_OK) {
 			say(r, "step %d: observables: %s", st.step, err);
 			return CLI_FAIL;
 		}
 		rc = write_step(r, &st, err);
+		r->pt.write += now_seconds() - t1;
 		if (rc != DC_OK) {
 			say(r, "step %d: %s", st.step, err);
 			return CLI_FAIL;
@@ -929,14 +986,20 @@ int cmd_run(int argc, char **argv)
 	sigaction(SIGTERM, &sa, &old_term);
 
 	status = run_steps(&r);
+	double t0 = now_seconds();
 	if (write_figures(&r) != DC_OK && status == CLI_OK)
 		status = CLI_FAIL;
+	r.pt.figures = now_seconds() - t0;
 
 	sigaction(SIGINT, &old_int, NULL);
 	sigaction(SIGTERM, &old_term, NULL);
 
 	if (status == CLI_OK && !all_converged(&r))
 		status = CLI_FAIL;
+	char phases[512];
+	fmt_phase_times(&r, phases, sizeof phases);
+	dc_log_printf(r.log, "time by phase%s: %s", r.first_step > 0 ? " (this session)" : "",
+	              phases);
 	dc_log_printf(r.log, "done: exit status %d", status);
 	print_summary(&r);
 	if (dc_log_close(r.log, err) != DC_OK) {

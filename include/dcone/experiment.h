@@ -96,6 +96,9 @@ struct dc_step {
 	                          (0 quasi-static) */
 	double time;           /* MD time since the start [ms] (0 quasi-static) */
 	double seconds;        /* wall time of this step */
+	/* not in steps.csv (they differ between runs): */
+	int factorizations;    /* Newton numeric factorizations */
+	struct dc_newton_times t;  /* Newton: the step's time by phase */
 };
 
 void dc_params_defaults(struct dc_params *p);

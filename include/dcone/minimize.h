@@ -13,6 +13,15 @@ enum dc_min_outcome {
 	DC_MIN_SOLVER       /* sparse factorization failed for another reason */
 };
 
+/* Wall time [s] of the phases of Newton's method over one minimization. */
+struct dc_newton_times {
+	double eval;         /* energy and force evaluations (n_eval of them) */
+	double hessian;      /* Hessian assemblies (n_hessian) */
+	double factor;       /* numeric factorizations (dc_min_result.factorizations) */
+	double solve;        /* triangular solves (n_solve) */
+	int n_eval, n_hessian, n_solve;
+};
+
 struct dc_min_result {
 	enum dc_min_outcome outcome;
 	int iterations;
@@ -23,6 +32,7 @@ struct dc_min_result {
 	int n_shifted;       /* Newton: iterations that needed a diagonal shift */
 	int n_negcurv;       /* Newton: negative-curvature escapes from saddles */
 	int factorizations;  /* Newton: numeric factorizations */
+	struct dc_newton_times t;  /* Newton: where the wall time went */
 };
 
 const char *dc_min_outcome_name(enum dc_min_outcome o);

@@ -10,4 +10,41 @@
 
 enum { DC_PAR_MIN = 4096 };
 
+/* CHOLMOD 3 (SuiteSparse 5.12, as Debian ships it) opens the OpenMP regions
+ * of its supernodal factorization with num_threads(CHOLMOD_OMP_NUM_THREADS),
+ * a constant fixed when it was built (4), so neither omp_set_num_threads
+ * nor OMP_NUM_THREADS limits them; it opens up to three per supernode.
+ * Measured on the default sheet with threads = 1 on the 2-core machine with
+ * the other core busy: 4 threads in the process, 45 % of the samples in
+ * libgomp and the kernel's futex and scheduler paths, the run twice as long
+ * as with one thread.  With one thread asked for, dc_par_serial_begin makes
+ * every region opened until dc_par_serial_end run on the calling thread
+ * alone (max-active-levels 0: no region is active) and returns what
+ * dc_par_serial_end restores; with more threads it changes nothing (CHOLMOD
+ * then uses its 4). */
+#ifdef _OPENMP
+#include <omp.h>
+static inline int dc_par_serial_begin(int nthreads)
+{
+	int old = omp_get_max_active_levels();
+	if (nthreads == 1)
+		omp_set_max_active_levels(0);
+	return old;
+}
+static inline void dc_par_serial_end(int old)
+{
+	omp_set_max_active_levels(old);
+}
+#else
+static inline int dc_par_serial_begin(int nthreads)
+{
+	(void)nthreads;
+	return 0;
+}
+static inline void dc_par_serial_end(int old)
+{
+	(void)old;
+}
+#endif
+
 #endif /* DCONE_PARALLEL_H */

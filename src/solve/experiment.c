@@ -375,6 +375,8 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 	st->converged = r.outcome == DC_MIN_CONVERGED;
 	st->stable = r.stable;
 	st->n_shifted = r.n_shifted;
+	st->factorizations = r.factorizations;
+	st->t = r.t;
 	/* accept the step: shift the history the predictor extrapolates from */
 	double *t = ex->x_prev;
 	ex->x_prev = ex->x;

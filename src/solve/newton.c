@@ -13,9 +13,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <cholmod.h>
 
+#include "core/parallel.h"
 #include "dcone/minimize.h"
 
 struct dc_newton {
@@ -25,7 +27,9 @@ struct dc_newton {
 	cholmod_factor *L;
 	cholmod_dense *b, *X, *Y, *E;
 	double *f, *xt, *ft;    /* 3n */
+	int nthreads;           /* the model's: 1 keeps CHOLMOD on one thread */
 	double lam_last;        /* last shift that worked (0 if none needed) */
+	struct dc_newton_times t;  /* of the current minimization */
 	unsigned long rng;      /* for the inverse-iteration start vector */
 };
 
@@ -81,7 +85,10 @@ int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
 		Ap[c] = (int)H->colp[c];
 	for (long k = 0; k < H->nnz; k++)
 		Ai[k] = H->rowi[k];
+	w->nthreads = m->nthreads;
+	int lv = dc_par_serial_begin(w->nthreads);
 	w->L = cholmod_analyze(w->A, &w->cm);
+	dc_par_serial_end(lv);
 	if (!w->L) {
 		dc_newton_destroy(w);
 		snprintf(err, DC_ERRLEN, "CHOLMOD could not analyse the Hessian pattern (status %d)",
@@ -111,12 +118,43 @@ void dc_newton_destroy(struct dc_newton *w)
 	free(w);
 }
 
+static double now_seconds(void)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* dc_model_eval, timed. */
+static int eval(struct dc_newton *w, const struct dc_model *m, const double *x, double *f,
+                struct dc_energy *e)
+{
+	double t0 = now_seconds();
+	int rc = dc_model_eval(m, x, f, e);
+	w->t.eval += now_seconds() - t0;
+	w->t.n_eval++;
+	return rc;
+}
+
+/* dc_model_hessian into w->H, timed. */
+static void hessian(struct dc_newton *w, const struct dc_model *m, const double *x)
+{
+	double t0 = now_seconds();
+	dc_model_hessian(m, x, &w->H);
+	w->t.hessian += now_seconds() - t0;
+	w->t.n_hessian++;
+}
+
 /* Factorizes H + lam I.  1: positive definite, 0: not, -1: failure. */
 static int factor(struct dc_newton *w, double lam)
 {
 	double beta[2] = { lam, 0.0 };
+	double t0 = now_seconds();
 	memcpy(w->A->x, w->H.val, (size_t)w->H.nnz * sizeof(double));
+	int lv = dc_par_serial_begin(w->nthreads);
 	int ok = cholmod_factorize_p(w->A, beta, NULL, 0, w->L, &w->cm);
+	dc_par_serial_end(lv);
+	w->t.factor += now_seconds() - t0;
 	if (w->cm.status == CHOLMOD_NOT_POSDEF)
 		return 0;
 	if (!ok || w->cm.status < CHOLMOD_OK)
@@ -165,10 +203,15 @@ static int factor_shifted(struct dc_newton *w, double *lam, int *nfact)
 /* b = (H + lam I)^-1 b, in place, with the current factor. */
 static int solve(struct dc_newton *w)
 {
-	if (!cholmod_solve2(CHOLMOD_A, w->L, w->b, NULL, &w->X, NULL, &w->Y, &w->E, &w->cm))
-		return -1;
-	memcpy(w->b->x, w->X->x, (size_t)w->H.ncol * sizeof(double));
-	return 0;
+	double t0 = now_seconds();
+	int lv = dc_par_serial_begin(w->nthreads);
+	int ok = cholmod_solve2(CHOLMOD_A, w->L, w->b, NULL, &w->X, NULL, &w->Y, &w->E, &w->cm);
+	dc_par_serial_end(lv);
+	if (ok)
+		memcpy(w->b->x, w->X->x, (size_t)w->H.ncol * sizeof(double));
+	w->t.solve += now_seconds() - t0;
+	w->t.n_solve++;
+	return ok ? 0 : -1;
 }
 
 /* y = H v with H the assembled (unshifted) upper-triangle matrix. */
@@ -256,7 +299,7 @@ static double neg_curvature(struct dc_newton *w, double *dir, double *tmp)
 
 int dc_newton_is_stable(struct dc_newton *w, const struct dc_model *m, const double *x)
 {
-	dc_model_hessian(m, x, &w->H);
+	hessian(w, m, x);
 	return factor(w, 0.0);
 }
 
@@ -279,7 +322,8 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 	}
 	struct dc_energy e, et;
 	int escapes = 0;
-	if (dc_model_eval(m, x, w->f, &e) != DC_OK) {
+	memset(&w->t, 0, sizeof w->t);
+	if (eval(w, m, x, w->f, &e) != DC_OK) {
 		r->outcome = DC_MIN_NAN;
 		goto done;
 	}
@@ -294,7 +338,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			r->outcome = DC_MIN_MAXITER;
 			break;
 		}
-		dc_model_hessian(m, x, H);
+		hessian(w, m, x);
 		double lam = 0.0;
 		int fs = factor_shifted(w, &lam, &r->factorizations);
 		if (fs < 0) {
@@ -330,7 +374,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			for (double step = o->max_step; step > 1e-6 * o->max_step; step *= 0.5) {
 				for (int sgn = 1; sgn >= -1 && !moved; sgn -= 2) {
 					trial(H, n, x, p, sgn * step / md, w->xt);
-					if (dc_model_eval(m, w->xt, w->ft, &et) == DC_OK &&
+					if (eval(w, m, w->xt, w->ft, &et) == DC_OK &&
 					    et.total < e.total - 1e-12 * fabs(e.total))
 						moved = 1;
 				}
@@ -378,7 +422,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		int accepted = 0;
 		for (int ls = 0; ls < 40; ls++, alpha *= 0.5) {
 			trial(H, n, x, p, alpha, w->xt);
-			if (dc_model_eval(m, w->xt, w->ft, &et) != DC_OK)
+			if (eval(w, m, w->xt, w->ft, &et) != DC_OK)
 				continue;
 			double dE = et.total - e.total;
 			if (dE <= -1e-4 * alpha * slope) {
@@ -403,6 +447,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 done:
 	r->residual = dc_model_residual(m, w->f);
 	r->energy = e.total;
+	r->t = w->t;
 	free(p);
 	free(tmp);
 	return DC_OK;
