@@ -115,6 +115,8 @@ struct phase_times {
 	struct dc_newton_times solver;
 	long factorizations;
 	double steps;            /* dc_experiment_next, all of it */
+	double bisect;           /* the stability bisections after snaps */
+	long bisect_factorizations;
 	double observe;          /* obs_step: wrinkles, cones, events */
 	double write;            /* steps.csv, tables, snapshots, checkpoint */
 	double figures;          /* the PNG figures at the end */
@@ -561,9 +563,18 @@ static void log_step(struct run *r, const struct dc_step *st)
 		              st->E_kin);
 	else if (r->p.solver == DC_SOLVER_NEWTON && st->step > 0)
 		dc_log_printf(r->log, "step %d: time by phase: %d evaluations %.3f s, %d Hessians "
-		              "%.3f s, %d factorizations %.3f s, %d solves %.3f s", st->step,
+		              "%.3f s, %d factorizations %.3f s, %d solves %.3f s; %d iterations on "
+		              "an earlier factorization; %.3g mm from the initial guess%s", st->step,
 		              st->t.n_eval, st->t.eval, st->t.n_hessian, st->t.hessian,
-		              st->factorizations, st->t.factor, st->t.n_solve, st->t.solve);
+		              st->factorizations, st->t.factor, st->t.n_solve, st->t.solve,
+		              st->n_reused, st->correction, st->snap ? " (a snap)" : "");
+	if (st->snap)
+		dc_log_printf(r->log, "step %d: snap: the branch of step %d was lost at eps %.6g "
+		              "(%d bisections, %.3f s, %d factorizations)%s", st->step, st->step - 1,
+		              st->eps_unstable, r->p.unstable_bisect, st->t_bisect_wall,
+		              st->factorizations_bisect,
+		              r->p.predictor == DC_PREDICTOR_GUARDED
+		              ? "; the next step starts from this equilibrium" : "");
 }
 
 /* Adds step st's solver times to the session's. */
@@ -578,6 +589,8 @@ static void add_phase_times(struct phase_times *pt, const struct dc_step *st)
 	pt->solver.n_solve += st->t.n_solve;
 	pt->factorizations += st->factorizations;
 	pt->steps += st->seconds;
+	pt->bisect += st->t_bisect_wall;
+	pt->bisect_factorizations += st->factorizations_bisect;
 }
 
 /* The session's time by phase, as one line (log.txt and the summary). */
@@ -585,14 +598,15 @@ static void fmt_phase_times(const struct run *r, char *buf, size_t len)
 {
 	const struct phase_times *pt = &r->pt;
 	const struct dc_newton_times *t = &pt->solver;
-	double rest = pt->steps - t->eval - t->hessian - t->factor - t->solve;
+	double rest = pt->steps - t->eval - t->hessian - t->factor - t->solve - pt->bisect;
 	if (r->p.protocol == DC_PROTOCOL_QUASISTATIC && r->p.solver == DC_SOLVER_NEWTON)
 		snprintf(buf, len, "solver %.2f s (evaluations %.2f s [%d], Hessians %.2f s [%d], "
-		         "factorizations %.2f s [%ld], solves %.2f s [%d], rest %.2f s); "
-		         "observables %.2f s, output %.2f s, figures %.2f s",
+		         "factorizations %.2f s [%ld], solves %.2f s [%d], stability bisections "
+		         "%.2f s [%ld factorizations], rest %.2f s); observables %.2f s, output "
+		         "%.2f s, figures %.2f s",
 		         pt->steps, t->eval, t->n_eval, t->hessian, t->n_hessian, t->factor,
-		         pt->factorizations, t->solve, t->n_solve, rest, pt->observe, pt->write,
-		         pt->figures);
+		         pt->factorizations, t->solve, t->n_solve, pt->bisect,
+		         pt->bisect_factorizations, rest, pt->observe, pt->write, pt->figures);
 	else
 		snprintf(buf, len, "solver %.2f s; observables %.2f s, output %.2f s, figures %.2f s",
 		         pt->steps, pt->observe, pt->write, pt->figures);

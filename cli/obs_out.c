@@ -137,6 +137,11 @@ int obs_write_tables(struct obs_out *o, const char *dir, const struct dc_step *r
 	rc = dc_obs_events(&o->ser, &ev, &nev, &sum, err);
 	if (rc != DC_OK)
 		return rc;
+	/* the solver's record of where the branch was lost, at the event's step */
+	for (int k = 0; rows && k < nev; k++)
+		for (int j = 0; j < nrows; j++)
+			if (rows[j].step == ev[k].step)
+				ev[k].eps_unstable = rows[j].eps_unstable;
 	snprintf(path, sizeof path, "%s/events.csv", dir);
 	rc = dc_events_csv_write(path, ev, nev, err);
 	if (rc == DC_OK) {

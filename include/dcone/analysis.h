@@ -226,6 +226,8 @@ struct dc_event {
 	int n_before, n_after;    /* n_cones[k-1], n_cones[k] */
 	int n_new;                /* unmatched major cones of step k (-1 without lists) */
 	double centre, theta_c;   /* the widest unmatched cone (NAN if none) [rad] */
+	double eps_unstable;      /* eps at which the branch of step k-1 was lost,
+	                             from the solver (NAN here; the caller fills it) */
 };
 
 /* First cone: k1 = first step with n_cones > 0.  F_c = the largest force

@@ -23,6 +23,13 @@
 #include "dcone/sheet.h"
 
 enum dc_solver_kind { DC_SOLVER_NEWTON = 0, DC_SOLVER_FIRE = 1 };
+/* The initial guess of a quasi-static load step (from step 2 on): the
+ * secant through the last two equilibria; guarded: not through a snap,
+ * a step whose equilibrium lay more than DC_SNAP_CORRECTION times the
+ * clamp's increment from its initial guess (the next step then starts from
+ * that equilibrium with only the clamp moved). */
+enum dc_predictor { DC_PREDICTOR_GUARDED = 0, DC_PREDICTOR_SECANT = 1 };
+#define DC_SNAP_CORRECTION 10.0
 enum dc_on_fail { DC_ON_FAIL_CONTINUE = 0, DC_ON_FAIL_STOP = 1 };
 /* quasistatic: each row relaxed to equilibrium (the solver); damped: the
  * authors' damped molecular dynamics (src/solve/damped.c), each row the
@@ -73,6 +80,13 @@ struct dc_params {
 	int max_iter;          /* Newton iterations per load step */
 	long fire_max_iter;    /* FIRE iterations per load step */
 	double max_step;       /* largest particle move per iteration [mm], auto = q0 */
+	/* Newton: reuse a factorization while a full step lowers the residual
+	 * below newton_reuse times what it was (0: factorize every iteration);
+	 * unstable_bisect: bisections of the load after a snap, for the eps at
+	 * which the branch was lost */
+	double newton_reuse;
+	int predictor;         /* enum dc_predictor */
+	int unstable_bisect;
 	int on_fail;           /* enum dc_on_fail */
 	/* output */
 	int dump_every;        /* snapshot every k steps (0: first and last only) */
@@ -98,6 +112,18 @@ struct dc_step {
 	double seconds;        /* wall time of this step */
 	/* not in steps.csv (they differ between runs): */
 	int factorizations;    /* Newton numeric factorizations */
+	int n_reused;          /* Newton iterations on an earlier factorization */
+	double correction;     /* largest distance of a free particle from the
+	                          step's initial guess [mm] */
+	int snap;              /* 1: correction > DC_SNAP_CORRECTION dd: the
+	                          branch of the previous step was lost (with the
+	                          guarded predictor the next step starts here) */
+	double eps_unstable;   /* snap: eps at which that branch was no longer
+	                          found (bisected, unstable_bisect times, with
+	                          Newton), NAN for other steps */
+	struct dc_newton_times t_bisect;  /* the bisection's solver time */
+	int factorizations_bisect;
+	double t_bisect_wall;  /* [s] */
 	struct dc_newton_times t;  /* Newton: the step's time by phase */
 };
 

@@ -32,6 +32,7 @@ struct dc_min_result {
 	int n_shifted;       /* Newton: iterations that needed a diagonal shift */
 	int n_negcurv;       /* Newton: negative-curvature escapes from saddles */
 	int factorizations;  /* Newton: numeric factorizations */
+	int n_reused;        /* Newton: iterations on an earlier factorization */
 	struct dc_newton_times t;  /* Newton: where the wall time went */
 };
 
@@ -41,6 +42,11 @@ struct dc_newton_opts {
 	double ftol;         /* stop when max free force < ftol [N] */
 	int max_iter;        /* Newton iterations */
 	double max_step;     /* cap on any particle's displacement per iteration [mm] */
+	int reuse;           /* 1: an iteration may reuse the factorization of
+	                        an earlier one (also of the previous call), see
+	                        reuse_rate; 0: factorize at every iteration */
+	double reuse_rate;   /* reuse while a full step lowers the residual
+	                        below reuse_rate times what it was */
 };
 
 /* FIRE 2.0 options; dc_fire_defaults gives LAMMPS's min_style fire values.

@@ -130,7 +130,7 @@ int dc_events_find(int nstep, const double *eps, const double *force,
 		if (k == 0 || n_cones[k] == n_cones[k - 1])
 			continue;
 		struct dc_event e = { k, eps[k], force[k - 1], force[k], n_cones[k - 1], n_cones[k],
-		                      -1, NAN, NAN };
+		                      -1, NAN, NAN, NAN };
 		if (lists) {
 			int w;
 			e.n_new = unmatched(cones, cone_start[k - 1], cone_start[k], cone_start[k],

@@ -18,12 +18,14 @@ static const char *const law_names[] = { "hooke", "hertz", NULL };
 static const char *const solver_names[] = { "newton", "fire", NULL };
 static const char *const on_fail_names[] = { "continue", "stop", NULL };
 static const char *const protocol_names[] = { "quasistatic", "damped", NULL };
+static const char *const predictor_names[] = { "guarded", "secant", NULL };
 
 /* Enum names must sit at the index of their value. */
 _Static_assert(DC_CONTACT_HOOKE == 0 && DC_CONTACT_HERTZ == 1, "law_names order");
 _Static_assert(DC_SOLVER_NEWTON == 0 && DC_SOLVER_FIRE == 1, "solver_names order");
 _Static_assert(DC_ON_FAIL_CONTINUE == 0 && DC_ON_FAIL_STOP == 1, "on_fail_names order");
 _Static_assert(DC_PROTOCOL_QUASISTATIC == 0 && DC_PROTOCOL_DAMPED == 1, "protocol_names order");
+_Static_assert(DC_PREDICTOR_GUARDED == 0 && DC_PREDICTOR_SECANT == 1, "predictor_names order");
 
 #define F(field) offsetof(struct dc_params, field)
 
@@ -103,6 +105,15 @@ static const struct dc_param_info table[] = {
 	  DC_RULE_INT_POS, NULL, "FIRE iterations per load step" },
 	{ "max_step", DC_PARAM_DOUBLE, F(max_step), "mm", "auto", 0, "q0", DC_RULE_POSITIVE,
 	  NULL, "largest move of a particle in one iteration" },
+	{ "newton_reuse", DC_PARAM_DOUBLE, F(newton_reuse), "-", "0", 0, NULL,
+	  DC_RULE_NONNEG, NULL, "Newton: reuse a factorization while a full step lowers the "
+	  "residual below this fraction of what it was (0: factorize every iteration)" },
+	{ "predictor", DC_PARAM_ENUM, F(predictor), "-", "guarded", DC_PREDICTOR_GUARDED, NULL,
+	  DC_RULE_NAME, predictor_names, "initial guess of a step: secant through the last two "
+	  "equilibria; guarded: not through a snap (a step that ended > 10 dd from its guess)" },
+	{ "unstable_bisect", DC_PARAM_INT, F(unstable_bisect), "-", "0", 0, NULL,
+	  DC_RULE_INT_NONNEG, NULL, "Newton: bisections of the load after a snap for the eps at "
+	  "which the branch was lost (events.csv eps_unstable; 0: the snap step's eps)" },
 	{ "on_fail", DC_PARAM_ENUM, F(on_fail), "-", "continue", DC_ON_FAIL_CONTINUE, NULL,
 	  DC_RULE_NAME, on_fail_names, "after a step that did not converge: continue or stop" },
 	/* output */

@@ -124,14 +124,14 @@ struct events_ctx {
 static int write_events(FILE *f, const char *path, void *ctx, char *err)
 {
 	const struct events_ctx *c = ctx;
-	if (fputs("step,eps,force_before,force_after,n_before,n_cones,n_new,centre,theta_c\n",
-	          f) == EOF)
+	if (fputs("step,eps,force_before,force_after,n_before,n_cones,n_new,centre,theta_c,"
+	          "eps_unstable\n", f) == EOF)
 		return dc_io_errno(err, "cannot write", path);
 	for (int k = 0; k < c->nev; k++) {
 		const struct dc_event *e = &c->ev[k];
-		if (fprintf(f, "%d,%.17g,%.17g,%.17g,%d,%d,%d,%.17g,%.17g\n", e->step, e->eps,
+		if (fprintf(f, "%d,%.17g,%.17g,%.17g,%d,%d,%d,%.17g,%.17g,%.17g\n", e->step, e->eps,
 		            e->force_before, e->force_after, e->n_before, e->n_after, e->n_new,
-		            e->centre, e->theta_c) < 0)
+		            e->centre, e->theta_c, e->eps_unstable) < 0)
 			return dc_io_errno(err, "cannot write", path);
 	}
 	return DC_OK;
@@ -220,6 +220,7 @@ int dc_summary_json_write(const char *path, const struct dc_summary *s,
 		ok = ok && add_int(j, "n_new", e->n_new, e->n_new >= 0);
 		ok = ok && add_num(j, "centre", e->centre);
 		ok = ok && add_num(j, "theta_c", e->theta_c);
+		ok = ok && add_num(j, "eps_unstable", e->eps_unstable);
 	}
 	if (v) {
 		ok = ok && add_int(o, "steps", v->steps, 1);

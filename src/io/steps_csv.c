@@ -12,7 +12,9 @@
 #include "dcone/io.h"
 
 #define STEP_COL(field, type, unit, doc, trailing) \
-	{ #field, unit, doc, type, offsetof(struct dc_step, field), trailing }
+	{ #field, unit, doc, type, offsetof(struct dc_step, field), trailing, 0 }
+#define STEP_COL_OPTIONAL(field, unit, doc) \
+	{ #field, unit, doc, DC_COL_DOUBLE, offsetof(struct dc_step, field), 0, 1 }
 
 static const struct dc_step_column COLUMNS[] = {
 	STEP_COL(step, DC_COL_INT, "", "load step, 0 is the flat sheet", 0),
@@ -29,6 +31,7 @@ static const struct dc_step_column COLUMNS[] = {
 	STEP_COL(converged, DC_COL_INT, "", "1 if the minimizer met ftol, else 0 (damped: 1 while the dynamics stays finite)", 0),
 	STEP_COL(stable, DC_COL_INT, "", "1 Hessian positive definite, 0 not, -1 unknown", 0),
 	STEP_COL(n_shifted, DC_COL_INT, "", "Newton iterations with a shifted Hessian", 0),
+	STEP_COL_OPTIONAL(eps_unstable, "", "at a snap: eps at which the previous step's branch was lost (nan elsewhere)"),
 	STEP_COL(E_kin, DC_COL_DOUBLE, "mJ", "kinetic energy of the free particles (0 quasi-static)", 0),
 	STEP_COL(time, DC_COL_DOUBLE, "ms", "MD time since the start (0 quasi-static)", 0),
 	/* wall time differs between runs: last, so comparisons can cut it */
@@ -312,7 +315,7 @@ static int header(struct csv_reader *R, char *err)
 		}
 	}
 	for (int k = 0; k < NCOL; k++) {
-		if (!seen[k]) {
+		if (!seen[k] && !COLUMNS[k].optional) {
 			if (err)
 				snprintf(err, DC_ERRLEN, "%s line 1: the header has no column "
 				         "'%s' (is this a dcone steps.csv?)", R->path,
@@ -368,6 +371,11 @@ static int data_line(struct csv_reader *R, char *err)
 	split_commas(R->line, R->field, nf);
 	struct dc_step *row = &R->rows[R->nrows];
 	memset(row, 0, sizeof *row);
+	for (int k = 0; k < NCOL; k++)
+		if (COLUMNS[k].optional) {
+			const double nan = NAN;
+			memcpy((char *)row + COLUMNS[k].offset, &nan, sizeof nan);
+		}
 	for (int j = 0; j < nf; j++) {
 		const char *s = R->field[j];
 		int k = R->map[j];

@@ -19,8 +19,14 @@ struct dc_experiment {
 	struct dc_ring ring;
 	struct dc_model model;
 	struct dc_newton *newton;     /* NULL when solver = fire */
+	struct dc_newton *probe;      /* for the stability bisection, made at the
+	                                 first snap (its factorization must not
+	                                 disturb newton's, which the next step
+	                                 reuses) */
+	double *x_lo, *x_probe;       /* 3n each, with probe */
 	double off[2];                /* sheet centre in the ring frame [mm] */
 	double *x, *x_prev, *x_try, *f; /* 3n each */
+	double *x_pred;               /* 3n: the last step's predictor */
 	double d, d_prev;             /* clamp height of x and x_prev [mm] */
 	int next;                     /* next step to compute */
 	/* protocol = damped */
@@ -140,7 +146,8 @@ int dc_experiment_create(struct dc_experiment **exp, const struct dc_params *p, 
 	ex->x_prev = malloc(n3 * sizeof *ex->x_prev);
 	ex->x_try = malloc(n3 * sizeof *ex->x_try);
 	ex->f = malloc(n3 * sizeof *ex->f);
-	if (!ex->x || !ex->x_prev || !ex->x_try || !ex->f) {
+	ex->x_pred = malloc(n3 * sizeof *ex->x_pred);
+	if (!ex->x || !ex->x_prev || !ex->x_try || !ex->f || !ex->x_pred) {
 		snprintf(err, DC_ERRLEN, "out of memory for %d particles", ex->sheet.n);
 		dc_experiment_destroy(ex);
 		return DC_ENOMEM;
@@ -197,11 +204,15 @@ void dc_experiment_destroy(struct dc_experiment *ex)
 	if (!ex)
 		return;
 	dc_newton_destroy(ex->newton);
+	dc_newton_destroy(ex->probe);
+	free(ex->x_lo);
+	free(ex->x_probe);
 	dc_sheet_free(&ex->sheet);
 	free(ex->x);
 	free(ex->x_prev);
 	free(ex->x_try);
 	free(ex->f);
+	free(ex->x_pred);
 	free(ex->v);
 	free(ex->fmd);
 	free(ex);
@@ -224,7 +235,10 @@ static void add_noise(const struct dc_experiment *ex, double *x)
 	}
 }
 
-/* Initial guess for step k at clamp height d. */
+/* Initial guess for step k at clamp height d, also kept in x_pred.  After
+ * step 1 it is the secant through the last two equilibria, x + s (x -
+ * x_prev); dc_experiment_next sets x_prev = x after a snap, so that the
+ * step after one starts from its equilibrium (only the clamp moved). */
 static void predict(struct dc_experiment *ex, int k, double d)
 {
 	const int n = ex->sheet.n;
@@ -246,6 +260,101 @@ static void predict(struct dc_experiment *ex, int k, double d)
 	for (int i = 0; i < n; i++)
 		if (ex->sheet.clamped[i])
 			place(ex, i, d, ex->x_try + 3 * i);
+	memcpy(ex->x_pred, ex->x_try, 3 * (size_t)n * sizeof *ex->x_pred);
+}
+
+/* Largest distance of a free particle of x from the predictor [mm]. */
+static double correction(const struct dc_experiment *ex, const double *x)
+{
+	double c2 = 0.0;
+	for (int i = 0; i < ex->sheet.n; i++) {
+		if (ex->sheet.clamped[i])
+			continue;
+		double a = 0.0;
+		for (int q = 0; q < 3; q++) {
+			double u = x[3 * i + q] - ex->x_pred[3 * i + q];
+			a += u * u;
+		}
+		if (a > c2)
+			c2 = a;
+	}
+	return sqrt(c2);
+}
+
+static struct dc_newton_opts newton_opts(const struct dc_params *p)
+{
+	struct dc_newton_opts o = { .ftol = p->ftol, .max_iter = p->max_iter,
+	                            .max_step = p->max_step, .reuse = p->newton_reuse > 0,
+	                            .reuse_rate = p->newton_reuse };
+	return o;
+}
+
+/* Iterations a probe of the bisection may take: a step on the branch takes
+ * 4-16 on the default experiment, one across a snap 20-60. */
+enum { PROBE_MAX_ITER = 20 };
+
+/* Where the branch of the equilibrium x_lo at clamp height d_lo (stable)
+ * stops being found before d_hi, where the step snapped: unstable_bisect
+ * bisections of the load.  A probe at d_mid starts from the branch's last
+ * point with only the clamp moved; the branch goes on there if Newton
+ * converges within PROBE_MAX_ITER iterations to a stable equilibrium that
+ * is not a snap (within DC_SNAP_CORRECTION (d_mid - d_lo) of the guess).
+ * *d_lost is the upper end of the final bracket [mm] (d_hi with no
+ * bisection).  Returns DC_OK or the solver's error. */
+static int bisect_unstable(struct dc_experiment *ex, double d_lo, double d_hi,
+                           double *d_lost, struct dc_newton_times *t, int *nfact, char *err)
+{
+	const struct dc_params *p = &ex->p;
+	const int n = ex->sheet.n;
+	const size_t n3 = 3 * (size_t)n;
+	*d_lost = d_hi;
+	if (p->unstable_bisect < 1)
+		return DC_OK;
+	if (!ex->probe) {
+		int rc = dc_newton_create(&ex->probe, &ex->model, err);
+		if (rc != DC_OK)
+			return rc;
+		ex->x_lo = malloc(n3 * sizeof *ex->x_lo);
+		ex->x_probe = malloc(n3 * sizeof *ex->x_probe);
+		if (!ex->x_lo || !ex->x_probe) {
+			snprintf(err, DC_ERRLEN, "out of memory for %d particles", n);
+			return DC_ENOMEM;
+		}
+	}
+	memcpy(ex->x_lo, ex->x, n3 * sizeof *ex->x);
+	struct dc_newton_opts o = newton_opts(p);
+	o.reuse = 0;
+	o.max_iter = PROBE_MAX_ITER;
+	for (int b = 0; b < p->unstable_bisect; b++) {
+		const double d_mid = 0.5 * (d_lo + d_hi);
+		memcpy(ex->x_probe, ex->x_lo, n3 * sizeof *ex->x_probe);
+		for (int i = 0; i < n; i++)
+			if (ex->sheet.clamped[i])
+				place(ex, i, d_mid, ex->x_probe + 3 * i);
+		memcpy(ex->x_pred, ex->x_probe, n3 * sizeof *ex->x_pred);
+		struct dc_min_result r;
+		int rc = dc_newton_minimize(ex->probe, &ex->model, ex->x_probe, &o, &r, err);
+		if (rc != DC_OK)
+			return rc;
+		t->eval += r.t.eval;
+		t->hessian += r.t.hessian;
+		t->factor += r.t.factor;
+		t->solve += r.t.solve;
+		t->n_eval += r.t.n_eval;
+		t->n_hessian += r.t.n_hessian;
+		t->n_solve += r.t.n_solve;
+		*nfact += r.factorizations;
+		int on_branch = r.outcome == DC_MIN_CONVERGED && r.stable == 1 &&
+		                !(correction(ex, ex->x_probe) > DC_SNAP_CORRECTION * (d_mid - d_lo));
+		if (on_branch) {
+			d_lo = d_mid;
+			memcpy(ex->x_lo, ex->x_probe, n3 * sizeof *ex->x_lo);
+		} else {
+			d_hi = d_mid;
+		}
+	}
+	*d_lost = d_hi;
+	return DC_OK;
 }
 
 /* Reaction on the clamp, -sum of the clamped particles' f_z [N]. */
@@ -346,8 +455,7 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 		predict(ex, k, d);
 		int rc;
 		if (ex->newton) {
-			struct dc_newton_opts o = { .ftol = p->ftol, .max_iter = p->max_iter,
-			                            .max_step = p->max_step };
+			struct dc_newton_opts o = newton_opts(p);
 			rc = dc_newton_minimize(ex->newton, &ex->model, ex->x_try, &o, &r, err);
 		} else {
 			struct dc_fire_opts o;
@@ -376,12 +484,36 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 	st->stable = r.stable;
 	st->n_shifted = r.n_shifted;
 	st->factorizations = r.factorizations;
+	st->n_reused = r.n_reused;
 	st->t = r.t;
+	/* A snap: in a smooth step the secant predictor is off by a fraction
+	 * of the clamp's increment dd (measured on the default experiment:
+	 * 0.1-3.4 dd), in a snap by 25-85 dd, and in the step after a snap by
+	 * as much again when the secant extrapolates the snap itself, which
+	 * can lead that step to another branch. */
+	st->correction = k > 0 ? correction(ex, ex->x_try) : 0.0;
+	st->snap = k > 0 && st->correction > DC_SNAP_CORRECTION * fabs(d - ex->d);
+	st->eps_unstable = NAN;
+	if (st->snap) {
+		/* the branch of step k-1 was lost in (d_{k-1}, d] */
+		double dh = d;
+		if (ex->newton && st->converged) {
+			double tb = now_seconds();
+			int rc = bisect_unstable(ex, ex->d, d, &dh, &st->t_bisect,
+			                         &st->factorizations_bisect, err);
+			st->t_bisect_wall = now_seconds() - tb;
+			if (rc != DC_OK)
+				return rc;
+		}
+		st->eps_unstable = dh / (p->R_r - p->R_c);
+	}
 	/* accept the step: shift the history the predictor extrapolates from */
 	double *t = ex->x_prev;
 	ex->x_prev = ex->x;
 	ex->x = ex->x_try;
 	ex->x_try = t;
+	if (st->snap && p->predictor == DC_PREDICTOR_GUARDED)
+		memcpy(ex->x_prev, ex->x, 3 * (size_t)n * sizeof *ex->x);
 	ex->d_prev = ex->d;
 	ex->d = d;
 	ex->next = k + 1;

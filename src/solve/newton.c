@@ -29,6 +29,8 @@ struct dc_newton {
 	double *f, *xt, *ft;    /* 3n */
 	int nthreads;           /* the model's: 1 keeps CHOLMOD on one thread */
 	double lam_last;        /* last shift that worked (0 if none needed) */
+	int have_factor;        /* L holds a positive definite factorization */
+	double lam_factor;      /* of H + lam_factor I */
 	struct dc_newton_times t;  /* of the current minimization */
 	unsigned long rng;      /* for the inverse-iteration start vector */
 };
@@ -50,6 +52,8 @@ void dc_newton_defaults(struct dc_newton_opts *o)
 	o->ftol = 1e-9;
 	o->max_iter = 500;
 	o->max_step = 1.0;
+	o->reuse = 0;
+	o->reuse_rate = 0.5;
 }
 
 int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
@@ -87,7 +91,19 @@ int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
 		Ai[k] = H->rowi[k];
 	w->nthreads = m->nthreads;
 	int lv = dc_par_serial_begin(w->nthreads);
+	/* METIS nested dissection: on the default sheet (15,138 free dofs) it
+	 * gives L 2.70e6 nonzeros and 0.71 GFlop per factorization, against
+	 * 3.02e6 and 1.03 GFlop with CHOLMOD's default choice (AMD), and a
+	 * factorization 28 % faster (55 against 76 ms CPU, supernodal; the
+	 * simplicial factorization takes 280-440 ms).  A CHOLMOD built without
+	 * METIS falls back to its default. */
+	w->cm.nmethods = 1;
+	w->cm.method[0].ordering = CHOLMOD_METIS;
 	w->L = cholmod_analyze(w->A, &w->cm);
+	if (!w->L) {
+		w->cm.nmethods = 0;
+		w->L = cholmod_analyze(w->A, &w->cm);
+	}
 	dc_par_serial_end(lv);
 	if (!w->L) {
 		dc_newton_destroy(w);
@@ -155,11 +171,14 @@ static int factor(struct dc_newton *w, double lam)
 	int ok = cholmod_factorize_p(w->A, beta, NULL, 0, w->L, &w->cm);
 	dc_par_serial_end(lv);
 	w->t.factor += now_seconds() - t0;
+	w->have_factor = 0;
 	if (w->cm.status == CHOLMOD_NOT_POSDEF)
 		return 0;
 	if (!ok || w->cm.status < CHOLMOD_OK)
 		return -1;
-	return w->L->minor == w->L->n ? 1 : 0;
+	w->have_factor = w->L->minor == w->L->n;
+	w->lam_factor = lam;
+	return w->have_factor;
 }
 
 static double mean_diag(const struct dc_hess *H)
@@ -322,6 +341,10 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 	}
 	struct dc_energy e, et;
 	int escapes = 0;
+	/* fresh: w->L is the factorization of the Hessian at x (this
+	 * iteration's); reuse: w->L, of an earlier x, may serve for the next
+	 * step (a chord step), which the previous step's contraction decides */
+	int fresh = 0, reuse = o->reuse && w->have_factor;
 	memset(&w->t, 0, sizeof w->t);
 	if (eval(w, m, x, w->f, &e) != DC_OK) {
 		r->outcome = DC_MIN_NAN;
@@ -338,15 +361,19 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			r->outcome = DC_MIN_MAXITER;
 			break;
 		}
-		hessian(w, m, x);
-		double lam = 0.0;
-		int fs = factor_shifted(w, &lam, &r->factorizations);
-		if (fs < 0) {
-			r->outcome = DC_MIN_SOLVER;
-			snprintf(err, DC_ERRLEN, "CHOLMOD factorization failed (status %d)",
-			         w->cm.status);
-			break;
+		/* convergence is only certified by the Hessian at x itself */
+		if (!fresh && (small || !reuse)) {
+			hessian(w, m, x);
+			double lam = 0.0;
+			if (factor_shifted(w, &lam, &r->factorizations) < 0) {
+				r->outcome = DC_MIN_SOLVER;
+				snprintf(err, DC_ERRLEN, "CHOLMOD factorization failed (status %d)",
+				         w->cm.status);
+				break;
+			}
+			fresh = 1;
 		}
+		const double lam = w->lam_factor;
 		if (small) {
 			if (lam == 0.0) {
 				r->outcome = DC_MIN_CONVERGED;
@@ -393,10 +420,14 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			memcpy(w->f, w->ft, 3 * (size_t)n * sizeof *x);
 			e = et;
 			res = dc_model_residual(m, w->f);
+			fresh = 0;
+			reuse = 0;
 			continue;
 		}
 		if (lam > 0.0)
 			r->n_shifted++;
+		if (!fresh)
+			r->n_reused++;
 		gather(H, w->f, w->b->x);
 		if (solve(w) < 0) {
 			r->outcome = DC_MIN_SOLVER;
@@ -415,34 +446,51 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		/* Backtracking on the energy (Armijo).  Near the minimum the energy
 		 * change of a step falls below the round-off of the energy sum
 		 * (each term carries an error of order eps times its own scale,
-		 * whatever the total), so there an unshifted full Newton step is
-		 * judged by the force instead: it is accepted when it lowers the
-		 * residual, which Newton's quadratic convergence guarantees. */
-		double alpha = 1.0;
+		 * whatever the total), so there an unshifted full step is judged
+		 * by the force instead: it is accepted when it lowers the
+		 * residual, which Newton's quadratic convergence (and a chord
+		 * step's contraction) guarantees. */
+		double alpha = 1.0, res_t = res;
 		int accepted = 0;
 		for (int ls = 0; ls < 40; ls++, alpha *= 0.5) {
 			trial(H, n, x, p, alpha, w->xt);
-			if (eval(w, m, w->xt, w->ft, &et) != DC_OK)
+			if (eval(w, m, w->xt, w->ft, &et) != DC_OK) {
+				if (!fresh)
+					break;
 				continue;
+			}
 			double dE = et.total - e.total;
-			if (dE <= -1e-4 * alpha * slope) {
-				accepted = 1;
+			res_t = dc_model_residual(m, w->ft);
+			int armijo = dE <= -1e-4 * alpha * slope;
+			if (!fresh) {
+				/* a chord step is taken whole, and only when it lowers
+				 * the residual: one that does not says the earlier
+				 * factorization no longer fits, so factorize here */
+				accepted = res_t < res && (armijo || lam == 0.0);
 				break;
 			}
-			if (ls == 0 && lam == 0.0 && dc_model_residual(m, w->ft) < res) {
+			if (armijo || (ls == 0 && lam == 0.0 && res_t < res)) {
 				accepted = 1;
 				break;
 			}
 		}
 		r->iterations++;
 		if (!accepted) {
+			if (!fresh) {
+				reuse = 0;
+				continue;
+			}
 			r->outcome = DC_MIN_STALLED;
 			break;
 		}
 		memcpy(x, w->xt, 3 * (size_t)n * sizeof *x);
 		memcpy(w->f, w->ft, 3 * (size_t)n * sizeof *x);
 		e = et;
-		res = dc_model_residual(m, w->f);
+		/* keep the factorization for the next step only while a full
+		 * step contracts the residual fast enough to beat a new one */
+		reuse = o->reuse && alpha == 1.0 && res_t <= o->reuse_rate * res;
+		fresh = 0;
+		res = res_t;
 	}
 done:
 	r->residual = dc_model_residual(m, w->f);

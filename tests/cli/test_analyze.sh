@@ -46,9 +46,10 @@ check "analyze: figures" [ -s r/analysis/figures/top_height.png ]
 check "analyze --dump: same observables" \
 	[ "$(obs r/steps.csv | cut -d, -f2-)" = "$(obs d/steps.csv | cut -d, -f2-)" ]
 # forces are unknown in a dump and eps comes from the clamp's height: the
-# steps, counts and new cones of the events compare
+# steps, counts and new cones of the events compare (not eps_unstable, the
+# solver's, column 10)
 check "analyze --dump: same events" \
-	[ "$(cut -d, -f1,5- r/events.csv)" = "$(cut -d, -f1,5- d/events.csv)" ]
+	[ "$(cut -d, -f1,5-9 r/events.csv)" = "$(cut -d, -f1,5-9 d/events.csv)" ]
 
 rm -f r/figures/*.png
 "$DCONE_BIN" plot r >out 2>err || fail "plot failed: $(cat err)"

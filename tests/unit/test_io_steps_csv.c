@@ -21,7 +21,7 @@
 
 static const char HEADER[] =
 	"step,eps,d,force,E_stretch,E_bend,E_contact,n_contact,max_penetration,"
-	"residual,iterations,converged,stable,n_shifted,E_kin,time,seconds";
+	"residual,iterations,converged,stable,n_shifted,eps_unstable,E_kin,time,seconds";
 
 /* ---- scratch directory -------------------------------------------------- */
 
@@ -298,7 +298,7 @@ static void expect_error(void **state, const char *text, const char *want1,
 static void test_broken_files(void **state)
 {
 	char good[2048];
-	const char *row = "3,0.5,1.5,2,3,4,5,6,0.25,1e-9,7,1,1,0,0,0,0.125";
+	const char *row = "3,0.5,1.5,2,3,4,5,6,0.25,1e-9,7,1,1,0,nan,0,0,0.125";
 	snprintf(good, sizeof good, "%s\n%s\n", HEADER, row);
 	{ /* the good one is good */
 		char pb[512];
@@ -326,16 +326,16 @@ static void test_broken_files(void **state)
 	snprintf(t, sizeof t, "%s,\n", HEADER);
 	expect_error(state, t, "line 1", "no name");
 	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,6,0.25,1e-9,7,1,1,0");
-	expect_error(state, t, "line 3 has 14 fields", "17 columns");
-	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,abc,3,4,5,6,0.25,1e-9,7,1,1,0,0,0,1");
+	expect_error(state, t, "line 3 has 14 fields", "18 columns");
+	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,abc,3,4,5,6,0.25,1e-9,7,1,1,0,nan,0,0,1");
 	expect_error(state, t, "line 3, column 'force'", "'abc' is not a number");
-	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,6.5,0.25,1e-9,7,1,1,0,0,0,1");
+	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,6.5,0.25,1e-9,7,1,1,0,nan,0,0,1");
 	expect_error(state, t, "line 3, column 'n_contact'", "not an integer");
-	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,6,0.25,,7,1,1,0,0,0,1");
+	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,6,0.25,,7,1,1,0,nan,0,0,1");
 	expect_error(state, t, "line 3, column 'residual'", "not a number");
 	snprintf(t, sizeof t, "%s\n%s\n", good, row);
 	expect_error(state, t, "line 3 is empty", NULL);
-	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2 x,3,4,5,6,0.25,1,7,1,1,0,0,0,1");
+	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2 x,3,4,5,6,0.25,1,7,1,1,0,nan,0,0,1");
 	expect_error(state, t, "line 3, column 'force'", "not a number");
 
 	/* missing file */
@@ -351,7 +351,9 @@ static void test_broken_files(void **state)
 
 static void test_columns_any_order_crlf(void **state)
 {
-	/* columns found by name; CRLF line ends are fine */
+	/* columns found by name; CRLF line ends are fine; a file without the
+	 * optional column eps_unstable (written before it existed) reads it
+	 * as NAN */
 	const char *text =
 		"seconds,step,eps,d,force,E_stretch,E_bend,E_contact,n_contact,"
 		"max_penetration,residual,iterations,converged,stable,n_shifted,E_kin,time\r\n"
@@ -368,6 +370,7 @@ static void test_columns_any_order_crlf(void **state)
 	assert_int_equal(rows[0].step, 2);
 	assert_int_equal(rows[0].stable, -1);
 	assert_int_equal(rows[0].n_shifted, 0);
+	assert_true(isnan(rows[0].eps_unstable));
 	free(rows);
 }
 
