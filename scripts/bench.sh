@@ -10,6 +10,8 @@
 #      dcone run, the LAMMPS damped pull (then a hold of the clamp) and
 #      LAMMPS FIRE per load step with a capped iteration count
 #   3. the force at eps_max/4, /2, 3/4, 1 from each, so the work is equal
+#   4. scripts/bench_scaling.sh: time per load step, iterations, memory for
+#      sheets of 6e3 to 1e6 particles (BENCH_SCALE_SIZES, BENCH_TTS_FULL)
 #
 # Environment:
 #   DCONE_BIN, DCONE_BUILD_DIR  set by make bench (default build/dcone, build)
@@ -288,3 +290,6 @@ echo "- LAMMPS FIRE: 1 rank, min_style fire, ftol 1e-8 N (largest force, dcone's
 echo "  force evaluations per load step, no predictor; converged load steps $fire_c (median of $lfire_n runs)."
 echo "  A load step that did not converge makes its time a lower bound and its force not the equilibrium's."
 echo "- load average at the end: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores: the machine was shared; LAMMPS's 'CPU use' above says how much of a core it got."
+
+# ---- 4. scaling with the size of the sheet (no LAMMPS) ---------------------------
+DCONE_BUILD_DIR=$build bash "$src/scripts/bench_scaling.sh"

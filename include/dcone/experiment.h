@@ -160,6 +160,8 @@ int dc_experiment_next_index(const struct dc_experiment *ex);
 const struct dc_sheet *dc_experiment_sheet(const struct dc_experiment *ex);
 const struct dc_ring *dc_experiment_ring(const struct dc_experiment *ex);
 const struct dc_params *dc_experiment_params(const struct dc_experiment *ex);
+/* The Newton workspace (NULL unless solver = newton, quasi-static). */
+const struct dc_newton *dc_experiment_newton(const struct dc_experiment *ex);
 /* Current equilibrium positions (3n). */
 const double *dc_experiment_positions(const struct dc_experiment *ex);
 

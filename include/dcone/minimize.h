@@ -79,6 +79,19 @@ struct dc_newton;
 int dc_newton_create(struct dc_newton **w, const struct dc_model *m, char *err);
 void dc_newton_destroy(struct dc_newton *w);
 
+/* Size of the problem and of the solver's arrays (for benchmarks). */
+struct dc_newton_info {
+	long ndof;             /* free degrees of freedom */
+	long nnz_hessian;      /* stored entries of the Hessian (upper triangle) */
+	double nnz_factor;     /* nonzeros of L (CHOLMOD's lnz) */
+	double flops_factor;   /* floating-point operations of one factorization */
+	double bytes_hessian;  /* the pattern, values and slot tables [B] */
+	double bytes_factor;   /* L's values and indices [B] */
+	int supernodal;        /* 1: supernodal factor, 0: simplicial */
+	int ordering;          /* CHOLMOD's ordering (CHOLMOD_METIS = 3, AMD = 2) */
+};
+void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info);
+
 /* Minimizes from x (updated in place).  Returns DC_OK when the call itself
  * worked (whatever the outcome: see r->outcome), DC_ENOMEM/DC_ESOLVER when
  * the solver could not run. */

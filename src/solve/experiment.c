@@ -526,6 +526,7 @@ const struct dc_sheet *dc_experiment_sheet(const struct dc_experiment *ex) { ret
 const struct dc_ring *dc_experiment_ring(const struct dc_experiment *ex) { return &ex->ring; }
 const struct dc_params *dc_experiment_params(const struct dc_experiment *ex) { return &ex->p; }
 const double *dc_experiment_positions(const struct dc_experiment *ex) { return ex->x; }
+const struct dc_newton *dc_experiment_newton(const struct dc_experiment *ex) { return ex->newton; }
 
 void dc_experiment_get_state(const struct dc_experiment *ex, struct dc_exp_state *s)
 {

@@ -316,6 +316,31 @@ static double neg_curvature(struct dc_newton *w, double *dir, double *tmp)
 	return mu;
 }
 
+void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info)
+{
+	const struct dc_hess *H = &w->H;
+	const cholmod_factor *L = w->L;
+	memset(info, 0, sizeof *info);
+	info->ndof = H->ncol;
+	info->nnz_hessian = H->nnz;
+	info->nnz_factor = w->cm.lnz;
+	info->flops_factor = w->cm.fl;
+	/* H: colp, rowi, val, base, isdiag, slots, dof/part; CHOLMOD's A */
+	info->bytes_hessian = (double)H->nnz * (sizeof *H->rowi + sizeof *H->val) * 2.0 +
+	                      (double)H->ncol * sizeof *H->colp * 2.0 +
+	                      (double)H->nblock * (3.0 * sizeof *H->base + 1.0) +
+	                      (double)H->n * 2.0 * sizeof(int);
+	if (L->is_super)
+		info->bytes_factor = (double)L->xsize * sizeof(double) +
+		                     (double)L->ssize * sizeof(int) +
+		                     (double)L->nsuper * 4.0 * sizeof(int);
+	else
+		info->bytes_factor = w->cm.lnz * (sizeof(double) + sizeof(int)) +
+		                     (double)L->n * 4.0 * sizeof(int);
+	info->supernodal = L->is_super;
+	info->ordering = L->ordering;
+}
+
 int dc_newton_is_stable(struct dc_newton *w, const struct dc_model *m, const double *x)
 {
 	hessian(w, m, x);
