@@ -13,6 +13,15 @@ enum dc_min_outcome {
 	DC_MIN_SOLVER       /* sparse factorization failed for another reason */
 };
 
+/* Wall time [s] of the phases of Newton's method over one minimization. */
+struct dc_newton_times {
+	double eval;         /* energy and force evaluations (n_eval of them) */
+	double hessian;      /* Hessian assemblies (n_hessian) */
+	double factor;       /* numeric factorizations (dc_min_result.factorizations) */
+	double solve;        /* triangular solves (n_solve) */
+	int n_eval, n_hessian, n_solve;
+};
+
 struct dc_min_result {
 	enum dc_min_outcome outcome;
 	int iterations;
@@ -23,6 +32,8 @@ struct dc_min_result {
 	int n_shifted;       /* Newton: iterations that needed a diagonal shift */
 	int n_negcurv;       /* Newton: negative-curvature escapes from saddles */
 	int factorizations;  /* Newton: numeric factorizations */
+	int n_reused;        /* Newton: iterations on an earlier factorization */
+	struct dc_newton_times t;  /* Newton: where the wall time went */
 };
 
 const char *dc_min_outcome_name(enum dc_min_outcome o);
@@ -31,6 +42,11 @@ struct dc_newton_opts {
 	double ftol;         /* stop when max free force < ftol [N] */
 	int max_iter;        /* Newton iterations */
 	double max_step;     /* cap on any particle's displacement per iteration [mm] */
+	int reuse;           /* 1: an iteration may reuse the factorization of
+	                        an earlier one (also of the previous call), see
+	                        reuse_rate; 0: factorize at every iteration */
+	double reuse_rate;   /* reuse while a full step lowers the residual
+	                        below reuse_rate times what it was */
 };
 
 /* FIRE 2.0 options; dc_fire_defaults gives LAMMPS's min_style fire values.
@@ -62,6 +78,19 @@ void dc_fire_defaults(struct dc_fire_opts *o);
 struct dc_newton;
 int dc_newton_create(struct dc_newton **w, const struct dc_model *m, char *err);
 void dc_newton_destroy(struct dc_newton *w);
+
+/* Size of the problem and of the solver's arrays (for benchmarks). */
+struct dc_newton_info {
+	long ndof;             /* free degrees of freedom */
+	long nnz_hessian;      /* stored entries of the Hessian (upper triangle) */
+	double nnz_factor;     /* nonzeros of L (CHOLMOD's lnz) */
+	double flops_factor;   /* floating-point operations of one factorization */
+	double bytes_hessian;  /* the pattern, values and slot tables [B] */
+	double bytes_factor;   /* L's values and indices [B] */
+	int supernodal;        /* 1: supernodal factor, 0: simplicial */
+	int ordering;          /* CHOLMOD's ordering (CHOLMOD_METIS = 3, AMD = 2) */
+};
+void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info);
 
 /* Minimizes from x (updated in place).  Returns DC_OK when the call itself
  * worked (whatever the outcome: see r->outcome), DC_ENOMEM/DC_ESOLVER when

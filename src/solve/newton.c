@@ -13,9 +13,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <cholmod.h>
 
+#include "core/parallel.h"
 #include "dcone/minimize.h"
 
 struct dc_newton {
@@ -25,7 +27,11 @@ struct dc_newton {
 	cholmod_factor *L;
 	cholmod_dense *b, *X, *Y, *E;
 	double *f, *xt, *ft;    /* 3n */
+	int nthreads;           /* the model's: 1 keeps CHOLMOD on one thread */
 	double lam_last;        /* last shift that worked (0 if none needed) */
+	int have_factor;        /* L holds a positive definite factorization */
+	double lam_factor;      /* of H + lam_factor I */
+	struct dc_newton_times t;  /* of the current minimization */
 	unsigned long rng;      /* for the inverse-iteration start vector */
 };
 
@@ -46,6 +52,8 @@ void dc_newton_defaults(struct dc_newton_opts *o)
 	o->ftol = 1e-9;
 	o->max_iter = 500;
 	o->max_step = 1.0;
+	o->reuse = 0;
+	o->reuse_rate = 0.5;
 }
 
 int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
@@ -81,7 +89,22 @@ int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
 		Ap[c] = (int)H->colp[c];
 	for (long k = 0; k < H->nnz; k++)
 		Ai[k] = H->rowi[k];
+	w->nthreads = m->nthreads;
+	int lv = dc_par_serial_begin(w->nthreads);
+	/* METIS nested dissection: on the default sheet (15,138 free dofs) it
+	 * gives L 2.70e6 nonzeros and 0.71 GFlop per factorization, against
+	 * 3.02e6 and 1.03 GFlop with CHOLMOD's default choice (AMD), and a
+	 * factorization 28 % faster (55 against 76 ms CPU, supernodal; the
+	 * simplicial factorization takes 280-440 ms).  A CHOLMOD built without
+	 * METIS falls back to its default. */
+	w->cm.nmethods = 1;
+	w->cm.method[0].ordering = CHOLMOD_METIS;
 	w->L = cholmod_analyze(w->A, &w->cm);
+	if (!w->L) {
+		w->cm.nmethods = 0;
+		w->L = cholmod_analyze(w->A, &w->cm);
+	}
+	dc_par_serial_end(lv);
 	if (!w->L) {
 		dc_newton_destroy(w);
 		snprintf(err, DC_ERRLEN, "CHOLMOD could not analyse the Hessian pattern (status %d)",
@@ -111,17 +134,51 @@ void dc_newton_destroy(struct dc_newton *w)
 	free(w);
 }
 
+static double now_seconds(void)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* dc_model_eval, timed. */
+static int eval(struct dc_newton *w, const struct dc_model *m, const double *x, double *f,
+                struct dc_energy *e)
+{
+	double t0 = now_seconds();
+	int rc = dc_model_eval(m, x, f, e);
+	w->t.eval += now_seconds() - t0;
+	w->t.n_eval++;
+	return rc;
+}
+
+/* dc_model_hessian into w->H, timed. */
+static void hessian(struct dc_newton *w, const struct dc_model *m, const double *x)
+{
+	double t0 = now_seconds();
+	dc_model_hessian(m, x, &w->H);
+	w->t.hessian += now_seconds() - t0;
+	w->t.n_hessian++;
+}
+
 /* Factorizes H + lam I.  1: positive definite, 0: not, -1: failure. */
 static int factor(struct dc_newton *w, double lam)
 {
 	double beta[2] = { lam, 0.0 };
+	double t0 = now_seconds();
 	memcpy(w->A->x, w->H.val, (size_t)w->H.nnz * sizeof(double));
+	int lv = dc_par_serial_begin(w->nthreads);
 	int ok = cholmod_factorize_p(w->A, beta, NULL, 0, w->L, &w->cm);
+	dc_par_serial_end(lv);
+	w->t.factor += now_seconds() - t0;
+	w->have_factor = 0;
 	if (w->cm.status == CHOLMOD_NOT_POSDEF)
 		return 0;
 	if (!ok || w->cm.status < CHOLMOD_OK)
 		return -1;
-	return w->L->minor == w->L->n ? 1 : 0;
+	w->have_factor = w->L->minor == w->L->n;
+	w->lam_factor = lam;
+	return w->have_factor;
 }
 
 static double mean_diag(const struct dc_hess *H)
@@ -165,10 +222,15 @@ static int factor_shifted(struct dc_newton *w, double *lam, int *nfact)
 /* b = (H + lam I)^-1 b, in place, with the current factor. */
 static int solve(struct dc_newton *w)
 {
-	if (!cholmod_solve2(CHOLMOD_A, w->L, w->b, NULL, &w->X, NULL, &w->Y, &w->E, &w->cm))
-		return -1;
-	memcpy(w->b->x, w->X->x, (size_t)w->H.ncol * sizeof(double));
-	return 0;
+	double t0 = now_seconds();
+	int lv = dc_par_serial_begin(w->nthreads);
+	int ok = cholmod_solve2(CHOLMOD_A, w->L, w->b, NULL, &w->X, NULL, &w->Y, &w->E, &w->cm);
+	dc_par_serial_end(lv);
+	if (ok)
+		memcpy(w->b->x, w->X->x, (size_t)w->H.ncol * sizeof(double));
+	w->t.solve += now_seconds() - t0;
+	w->t.n_solve++;
+	return ok ? 0 : -1;
 }
 
 /* y = H v with H the assembled (unshifted) upper-triangle matrix. */
@@ -254,9 +316,34 @@ static double neg_curvature(struct dc_newton *w, double *dir, double *tmp)
 	return mu;
 }
 
+void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info)
+{
+	const struct dc_hess *H = &w->H;
+	const cholmod_factor *L = w->L;
+	memset(info, 0, sizeof *info);
+	info->ndof = H->ncol;
+	info->nnz_hessian = H->nnz;
+	info->nnz_factor = w->cm.lnz;
+	info->flops_factor = w->cm.fl;
+	/* H: colp, rowi, val, base, isdiag, slots, dof/part; CHOLMOD's A */
+	info->bytes_hessian = (double)H->nnz * (sizeof *H->rowi + sizeof *H->val) * 2.0 +
+	                      (double)H->ncol * sizeof *H->colp * 2.0 +
+	                      (double)H->nblock * (3.0 * sizeof *H->base + 1.0) +
+	                      (double)H->n * 2.0 * sizeof(int);
+	if (L->is_super)
+		info->bytes_factor = (double)L->xsize * sizeof(double) +
+		                     (double)L->ssize * sizeof(int) +
+		                     (double)L->nsuper * 4.0 * sizeof(int);
+	else
+		info->bytes_factor = w->cm.lnz * (sizeof(double) + sizeof(int)) +
+		                     (double)L->n * 4.0 * sizeof(int);
+	info->supernodal = L->is_super;
+	info->ordering = L->ordering;
+}
+
 int dc_newton_is_stable(struct dc_newton *w, const struct dc_model *m, const double *x)
 {
-	dc_model_hessian(m, x, &w->H);
+	hessian(w, m, x);
 	return factor(w, 0.0);
 }
 
@@ -279,7 +366,12 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 	}
 	struct dc_energy e, et;
 	int escapes = 0;
-	if (dc_model_eval(m, x, w->f, &e) != DC_OK) {
+	/* fresh: w->L is the factorization of the Hessian at x (this
+	 * iteration's); reuse: w->L, of an earlier x, may serve for the next
+	 * step (a chord step), which the previous step's contraction decides */
+	int fresh = 0, reuse = o->reuse && w->have_factor;
+	memset(&w->t, 0, sizeof w->t);
+	if (eval(w, m, x, w->f, &e) != DC_OK) {
 		r->outcome = DC_MIN_NAN;
 		goto done;
 	}
@@ -294,15 +386,19 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			r->outcome = DC_MIN_MAXITER;
 			break;
 		}
-		dc_model_hessian(m, x, H);
-		double lam = 0.0;
-		int fs = factor_shifted(w, &lam, &r->factorizations);
-		if (fs < 0) {
-			r->outcome = DC_MIN_SOLVER;
-			snprintf(err, DC_ERRLEN, "CHOLMOD factorization failed (status %d)",
-			         w->cm.status);
-			break;
+		/* convergence is only certified by the Hessian at x itself */
+		if (!fresh && (small || !reuse)) {
+			hessian(w, m, x);
+			double lam = 0.0;
+			if (factor_shifted(w, &lam, &r->factorizations) < 0) {
+				r->outcome = DC_MIN_SOLVER;
+				snprintf(err, DC_ERRLEN, "CHOLMOD factorization failed (status %d)",
+				         w->cm.status);
+				break;
+			}
+			fresh = 1;
 		}
+		const double lam = w->lam_factor;
 		if (small) {
 			if (lam == 0.0) {
 				r->outcome = DC_MIN_CONVERGED;
@@ -330,7 +426,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			for (double step = o->max_step; step > 1e-6 * o->max_step; step *= 0.5) {
 				for (int sgn = 1; sgn >= -1 && !moved; sgn -= 2) {
 					trial(H, n, x, p, sgn * step / md, w->xt);
-					if (dc_model_eval(m, w->xt, w->ft, &et) == DC_OK &&
+					if (eval(w, m, w->xt, w->ft, &et) == DC_OK &&
 					    et.total < e.total - 1e-12 * fabs(e.total))
 						moved = 1;
 				}
@@ -349,10 +445,14 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			memcpy(w->f, w->ft, 3 * (size_t)n * sizeof *x);
 			e = et;
 			res = dc_model_residual(m, w->f);
+			fresh = 0;
+			reuse = 0;
 			continue;
 		}
 		if (lam > 0.0)
 			r->n_shifted++;
+		if (!fresh)
+			r->n_reused++;
 		gather(H, w->f, w->b->x);
 		if (solve(w) < 0) {
 			r->outcome = DC_MIN_SOLVER;
@@ -371,38 +471,56 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		/* Backtracking on the energy (Armijo).  Near the minimum the energy
 		 * change of a step falls below the round-off of the energy sum
 		 * (each term carries an error of order eps times its own scale,
-		 * whatever the total), so there an unshifted full Newton step is
-		 * judged by the force instead: it is accepted when it lowers the
-		 * residual, which Newton's quadratic convergence guarantees. */
-		double alpha = 1.0;
+		 * whatever the total), so there an unshifted full step is judged
+		 * by the force instead: it is accepted when it lowers the
+		 * residual, which Newton's quadratic convergence (and a chord
+		 * step's contraction) guarantees. */
+		double alpha = 1.0, res_t = res;
 		int accepted = 0;
 		for (int ls = 0; ls < 40; ls++, alpha *= 0.5) {
 			trial(H, n, x, p, alpha, w->xt);
-			if (dc_model_eval(m, w->xt, w->ft, &et) != DC_OK)
+			if (eval(w, m, w->xt, w->ft, &et) != DC_OK) {
+				if (!fresh)
+					break;
 				continue;
+			}
 			double dE = et.total - e.total;
-			if (dE <= -1e-4 * alpha * slope) {
-				accepted = 1;
+			res_t = dc_model_residual(m, w->ft);
+			int armijo = dE <= -1e-4 * alpha * slope;
+			if (!fresh) {
+				/* a chord step is taken whole, and only when it lowers
+				 * the residual: one that does not says the earlier
+				 * factorization no longer fits, so factorize here */
+				accepted = res_t < res && (armijo || lam == 0.0);
 				break;
 			}
-			if (ls == 0 && lam == 0.0 && dc_model_residual(m, w->ft) < res) {
+			if (armijo || (ls == 0 && lam == 0.0 && res_t < res)) {
 				accepted = 1;
 				break;
 			}
 		}
 		r->iterations++;
 		if (!accepted) {
+			if (!fresh) {
+				reuse = 0;
+				continue;
+			}
 			r->outcome = DC_MIN_STALLED;
 			break;
 		}
 		memcpy(x, w->xt, 3 * (size_t)n * sizeof *x);
 		memcpy(w->f, w->ft, 3 * (size_t)n * sizeof *x);
 		e = et;
-		res = dc_model_residual(m, w->f);
+		/* keep the factorization for the next step only while a full
+		 * step contracts the residual fast enough to beat a new one */
+		reuse = o->reuse && alpha == 1.0 && res_t <= o->reuse_rate * res;
+		fresh = 0;
+		res = res_t;
 	}
 done:
 	r->residual = dc_model_residual(m, w->f);
 	r->energy = e.total;
+	r->t = w->t;
 	free(p);
 	free(tmp);
 	return DC_OK;

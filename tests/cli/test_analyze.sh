@@ -47,9 +47,9 @@ check "analyze --dump: same observables" \
 	[ "$(obs r/steps.csv | cut -d, -f2-)" = "$(obs d/steps.csv | cut -d, -f2-)" ]
 # eps comes from the clamp's height and the force from the positions (the
 # model's z forces on the clamped atoms): the steps, counts and new cones of
-# the events compare exactly
+# the events compare exactly (not eps_unstable, the solver's, column 10)
 check "analyze --dump: same events" \
-	[ "$(cut -d, -f1,5- r/events.csv)" = "$(cut -d, -f1,5- d/events.csv)" ]
+	[ "$(cut -d, -f1,5-9 r/events.csv)" = "$(cut -d, -f1,5-9 d/events.csv)" ]
 # column $2 of steps.csv $1, by name
 col() { awk -F, -v k="$2" 'NR==1{for(i=1;i<=NF;i++)c[$i]=i; next} {print $c[k]}' "$1"; }
 # close A B COL [FIRST]: column COL of A (from its data row FIRST on) and of
