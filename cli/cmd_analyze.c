@@ -34,7 +34,7 @@
 #include "cli_params.h"
 #include "cli_util.h"
 #include "commands.h"
-#include "obs_out.h"
+#include "dcone/obs_out.h"
 
 static const char usage[] =
 	"usage: dcone analyze DIR [-o OUT]\n"
@@ -59,7 +59,7 @@ struct analyze {
 	struct dc_params_prov *prov;
 	struct dc_experiment *ex;
 	const struct dc_sheet *s;
-	struct obs_out obs;
+	struct dc_obs_out obs;
 	int obs_ready;
 	int nsnap;
 	int *snap;               /* steps (directory mode) */
@@ -424,7 +424,7 @@ static int analyze(struct analyze *A, const char *out, const char *pattern,
 		}
 	}
 	const int n = A->s->n;
-	rc = obs_init(&A->obs, A->s, dc_experiment_ring(A->ex), 1, err);
+	rc = dc_obs_out_init(&A->obs, A->s, dc_experiment_ring(A->ex), 1, err);
 	if (rc != DC_OK)
 		goto out;
 	A->obs_ready = 1;
@@ -471,22 +471,22 @@ static int analyze(struct analyze *A, const char *out, const char *pattern,
 			}
 			energies(A->s, dc_experiment_ring(A->ex), x, f, row);
 		}
-		rc = obs_step(&A->obs, step, row->eps, row->force, x, err);
+		rc = dc_obs_out_step(&A->obs, step, row->eps, row->force, x, err);
 		if (rc == DC_OK)
-			rc = obs_write_profiles(&A->obs, out, step, x, err);
+			rc = dc_obs_out_write_profiles(&A->obs, out, step, x, err);
 	}
 	free(x);
 	free(f);
 	if (rc == DC_OK) {
 		struct dc_column extra[DC_OBS_NCOL];
-		obs_columns(&A->obs, extra);
+		dc_obs_out_columns(&A->obs, extra);
 		snprintf(path, sizeof path, "%s/steps.csv", out);
 		rc = dc_steps_csv_write(path, rows, A->nsnap, extra, DC_OBS_NCOL, err);
 	}
 	if (rc == DC_OK)
-		rc = obs_write_tables(&A->obs, out, nrun ? run_rows : NULL, nrun, NULL, err);
+		rc = dc_obs_out_write_tables(&A->obs, out, nrun ? run_rows : NULL, nrun, NULL, err);
 	if (rc == DC_OK)
-		rc = obs_write_figures(&A->obs, out, rows, A->nsnap, A->snap, A->nsnap, positions, A,
+		rc = dc_obs_out_write_figures(&A->obs, out, rows, A->nsnap, A->snap, A->nsnap, positions, A,
 		                       err);
 out:
 	free(run_rows);
@@ -570,7 +570,7 @@ int cmd_analyze(int argc, char **argv)
 		rc = analyze(&A, out, pattern, data, err);
 	}
 	if (A.obs_ready)
-		obs_free(&A.obs);
+		dc_obs_out_free(&A.obs);
 	dc_experiment_destroy(A.ex);
 	free(A.snap);
 	free(A.frames);

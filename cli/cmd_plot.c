@@ -14,7 +14,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "obs_out.h"
+#include "dcone/obs_out.h"
 
 static const char usage[] =
 	"usage: dcone plot DIR [--run RUNDIR]\n"
@@ -35,21 +35,7 @@ struct plot_ctx {
 static int positions(void *ctx, int step, double *x, char *err)
 {
 	struct plot_ctx *P = ctx;
-	char path[4200];
-	struct dc_dump_frame *fr = NULL;
-	int nfr = 0;
-	int rc = dc_snapshot_path(path, sizeof path, P->run, step, err);
-	if (rc == DC_OK)
-		rc = dc_dump_read(path, &fr, &nfr, err);
-	if (rc == DC_OK && (nfr < 1 || fr[0].n != P->n)) {
-		snprintf(err, DC_ERRLEN, "%.300s does not hold the %d particles of the run", path,
-		         P->n);
-		rc = DC_EIO;
-	}
-	if (rc == DC_OK)
-		memcpy(x, fr[0].x, 3 * (size_t)P->n * sizeof *x);
-	dc_dump_frames_free(fr, nfr);
-	return rc;
+	return dc_snapshot_read(P->run, step, P->n, x, err);
 }
 
 int cmd_plot(int argc, char **argv)
@@ -80,7 +66,7 @@ int cmd_plot(int argc, char **argv)
 
 	struct dc_params p;
 	struct dc_experiment *ex = NULL;
-	struct obs_out o;
+	struct dc_obs_out o;
 	struct dc_step *rows = NULL;
 	int nrows = 0, ready = 0;
 	dc_params_defaults(&p);
@@ -91,10 +77,10 @@ int cmd_plot(int argc, char **argv)
 	if (rc == DC_OK)
 		rc = dc_experiment_create(&ex, &p, err);
 	if (rc == DC_OK)
-		rc = obs_init(&o, dc_experiment_sheet(ex), dc_experiment_ring(ex), 1, err);
+		rc = dc_obs_out_init(&o, dc_experiment_sheet(ex), dc_experiment_ring(ex), 1, err);
 	ready = rc == DC_OK;
 	if (rc == DC_OK)
-		rc = obs_load(&o, dir, &rows, &nrows, err);
+		rc = dc_obs_out_load(&o, dir, &rows, &nrows, err);
 	if (rc == DC_OK) {
 		/* the steps with a snapshot */
 		int *avail = malloc((size_t)(nrows > 0 ? nrows : 1) * sizeof *avail), na = 0;
@@ -108,7 +94,7 @@ int cmd_plot(int argc, char **argv)
 			}
 		}
 		struct plot_ctx P = { run, dc_experiment_sheet(ex)->n };
-		rc = avail ? obs_write_figures(&o, dir, rows, nrows, avail, na, positions, &P, err)
+		rc = avail ? dc_obs_out_write_figures(&o, dir, rows, nrows, avail, na, positions, &P, err)
 		           : DC_ENOMEM;
 		if (!avail)
 			snprintf(err, DC_ERRLEN, "out of memory");
@@ -116,7 +102,7 @@ int cmd_plot(int argc, char **argv)
 	}
 	free(rows);
 	if (ready)
-		obs_free(&o);
+		dc_obs_out_free(&o);
 	dc_experiment_destroy(ex);
 	if (rc != DC_OK)
 		return cli_error("plot", "%s", err);

@@ -48,6 +48,8 @@ int dc_io_errno(char *err, const char *what, const char *path);
 /* Creates directory path (mode 0777 & ~umask); an existing directory is
  * fine.  Does not create parents. */
 int dc_io_mkdir(const char *path, char *err);
+/* The same with every missing parent (mkdir -p). */
+int dc_io_mkdirs(const char *path, char *err);
 
 /* ---- named columns -------------------------------------------------------
  * An extra column of a table: steps.csv's further per-step quantities, or a
@@ -140,6 +142,9 @@ int dc_dump_fwrite(FILE *f, const char *name, long timestep, int n,
  * the names sort by step up to step 999999).  DC_EINVAL if it does not fit
  * in len bytes. */
 int dc_snapshot_path(char *buf, size_t len, const char *dir, int step, char *err);
+/* The positions x (3n) of step's snapshot in DIR; DC_EIO if the snapshot
+ * does not hold n particles. */
+int dc_snapshot_read(const char *dir, int step, int n, double *x, char *err);
 
 /* One frame read back from a LAMMPS text dump. */
 struct dc_dump_frame {

@@ -36,6 +36,30 @@ int dc_io_mkdir(const char *path, char *err)
 	return dc_io_errno(err, "cannot create directory", path);
 }
 
+int dc_io_mkdirs(const char *path, char *err)
+{
+	char buf[4096];
+	size_t len = strlen(path);
+
+	if (len >= sizeof buf) {
+		if (err)
+			snprintf(err, DC_ERRLEN, "path too long: %.300s", path);
+		return DC_EINVAL;
+	}
+	memcpy(buf, path, len + 1);
+	for (size_t i = 1; i <= len; i++) {
+		if ((buf[i] != '/' && buf[i] != '\0') || buf[i - 1] == '/')
+			continue;
+		char c = buf[i];
+		buf[i] = '\0';
+		int rc = dc_io_mkdir(buf, err);
+		buf[i] = c;
+		if (rc != DC_OK)
+			return rc;
+	}
+	return DC_OK;
+}
+
 /* fsync of the directory holding path, so the rename itself is durable.
  * File systems that cannot sync a directory (EINVAL) are let pass. */
 static int sync_parent(const char *path, char *err)

@@ -190,6 +190,24 @@ int dc_snapshot_path(char *buf, size_t len, const char *dir, int step, char *err
 	return DC_OK;
 }
 
+int dc_snapshot_read(const char *dir, int step, int n, double *x, char *err)
+{
+	char path[4200];
+	struct dc_dump_frame *fr = NULL;
+	int nfr = 0;
+	int rc = dc_snapshot_path(path, sizeof path, dir, step, err);
+	if (rc == DC_OK)
+		rc = dc_dump_read(path, &fr, &nfr, err);
+	if (rc == DC_OK && (nfr < 1 || fr[0].n != n)) {
+		snprintf(err, DC_ERRLEN, "%.300s does not hold the %d particles of the run", path, n);
+		rc = DC_EIO;
+	}
+	if (rc == DC_OK)
+		memcpy(x, fr[0].x, 3 * (size_t)n * sizeof *x);
+	dc_dump_frames_free(fr, nfr);
+	return rc;
+}
+
 /* ---- reading ------------------------------------------------------------ */
 
 void dc_dump_frame_free(struct dc_dump_frame *fr)

@@ -1,4 +1,5 @@
-/* The observables' outputs shared by dcone run, analyze and plot (obs_out.h). */
+/* The observables' outputs of a run directory, shared by dcone run, analyze
+ * and plot (dcone/obs_out.h). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -6,11 +7,11 @@
 
 #include "dcone/forces.h"
 
-#include "obs_out.h"
+#include "dcone/obs_out.h"
 
 enum { NRAY = 12 };
 
-int obs_init(struct obs_out *o, const struct dc_sheet *s, const struct dc_ring *ring,
+int dc_obs_out_init(struct dc_obs_out *o, const struct dc_sheet *s, const struct dc_ring *ring,
              int cap, char *err)
 {
 	memset(o, 0, sizeof *o);
@@ -36,7 +37,7 @@ int obs_init(struct obs_out *o, const struct dc_sheet *s, const struct dc_ring *
 	o->z_rad = malloc((size_t)o->nr * NRAY * sizeof *o->z_rad);
 	if (!o->S_rr || !o->S_pp || !o->S_rp || !o->e_bend_density || !o->phi || !o->z_circ ||
 	    !o->r || !o->z_rad) {
-		obs_free(o);
+		dc_obs_out_free(o);
 		snprintf(err, DC_ERRLEN, "out of memory for the observables of %d particles", s->n);
 		return DC_ENOMEM;
 	}
@@ -47,7 +48,7 @@ int obs_init(struct obs_out *o, const struct dc_sheet *s, const struct dc_ring *
 	return DC_OK;
 }
 
-void obs_free(struct obs_out *o)
+void dc_obs_out_free(struct dc_obs_out *o)
 {
 	dc_observer_free(&o->ob);
 	dc_obs_series_free(&o->ser);
@@ -62,7 +63,7 @@ void obs_free(struct obs_out *o)
 	memset(o, 0, sizeof *o);
 }
 
-int obs_step(struct obs_out *o, int step, double eps, double force, const double *x,
+int dc_obs_out_step(struct dc_obs_out *o, int step, double eps, double force, const double *x,
              char *err)
 {
 	struct dc_step_obs so;
@@ -73,7 +74,7 @@ int obs_step(struct obs_out *o, int step, double eps, double force, const double
 	return dc_obs_series_push(&o->ser, step, eps, force, &so, o->cone, nc, err);
 }
 
-void obs_columns(const struct obs_out *o, struct dc_column *col)
+void dc_obs_out_columns(const struct dc_obs_out *o, struct dc_column *col)
 {
 	for (int c = 0; c < DC_OBS_NCOL; c++) {
 		col[c].name = dc_obs_column_name(c);
@@ -81,7 +82,7 @@ void obs_columns(const struct obs_out *o, struct dc_column *col)
 	}
 }
 
-void obs_fields(struct obs_out *o, const double *x)
+void dc_obs_out_fields(struct dc_obs_out *o, const double *x)
 {
 	const struct dc_sheet *s = o->sheet;
 	const double A0 = sqrt(3.0) / 2.0 * s->p.q0 * s->p.q0;
@@ -92,19 +93,19 @@ void obs_fields(struct obs_out *o, const double *x)
 		o->e_bend_density[i] /= A0;
 }
 
-int obs_mkdir(const char *dir, const char *sub, char *err)
+int dc_obs_out_mkdir(const char *dir, const char *sub, char *err)
 {
 	char path[4200];
 	snprintf(path, sizeof path, "%s/%s", dir, sub);
 	return dc_io_mkdir(path, err);
 }
 
-int obs_write_profiles(struct obs_out *o, const char *dir, int step, const double *x,
+int dc_obs_out_write_profiles(struct dc_obs_out *o, const char *dir, int step, const double *x,
                        char *err)
 {
 	char path[4300];
 	const struct dc_sheet *s = o->sheet;
-	int rc = obs_mkdir(dir, "profiles", err);
+	int rc = dc_obs_out_mkdir(dir, "profiles", err);
 	if (rc != DC_OK)
 		return rc;
 	dc_profile_circle(&o->ob.map, x, o->ob.wo.r, o->ob.wo.nphi, o->z_circ);
@@ -119,7 +120,7 @@ int obs_write_profiles(struct obs_out *o, const char *dir, int step, const doubl
 	return dc_profile_radial_write(path, o->nr, o->r, NRAY, o->z_rad, err);
 }
 
-int obs_write_tables(struct obs_out *o, const char *dir, const struct dc_step *rows,
+int dc_obs_out_write_tables(struct dc_obs_out *o, const char *dir, const struct dc_step *rows,
                      int nrows, struct dc_summary *sum_out, char *err)
 {
 	char path[4300];
@@ -165,7 +166,7 @@ static int series_index(const struct dc_obs_series *s, int step)
  * cone; without cones the available step of largest A_w), just after the
  * first cone (the first available step from the first cone on), the last
  * available step.  Returns their count; names in what[]. */
-static int pick_states(const struct obs_out *o, const struct dc_summary *sum,
+static int pick_states(const struct dc_obs_out *o, const struct dc_summary *sum,
                        const int *avail, int navail, int *st, const char **what)
 {
 	const struct dc_obs_series *s = &o->ser;
@@ -200,8 +201,8 @@ static int pick_states(const struct obs_out *o, const struct dc_summary *sum,
 	return n;
 }
 
-int obs_write_figures(struct obs_out *o, const char *dir, const struct dc_step *rows,
-                      int nrows, const int *avail, int navail, obs_positions_fn get,
+int dc_obs_out_write_figures(struct dc_obs_out *o, const char *dir, const struct dc_step *rows,
+                      int nrows, const int *avail, int navail, dc_obs_out_positions_fn get,
                       void *ctx, char *err)
 {
 	char path[4300];
@@ -212,7 +213,7 @@ int obs_write_figures(struct obs_out *o, const char *dir, const struct dc_step *
 
 	if (nrows < 1 || o->ser.n < 1)
 		return DC_OK;
-	rc = obs_mkdir(dir, "figures", err);
+	rc = dc_obs_out_mkdir(dir, "figures", err);
 	if (rc != DC_OK)
 		return rc;
 	rc = dc_obs_events(&o->ser, &ev, &nev, &sum, err);
@@ -268,7 +269,7 @@ int obs_write_figures(struct obs_out *o, const char *dir, const struct dc_step *
 		double *z = cz + (size_t)k * (size_t)n, *spp = cz + (size_t)(3 + k) * (size_t)n;
 		for (int p = 0; p < n; p++)
 			z[p] = x[3 * p + 2];
-		obs_fields(o, x);
+		dc_obs_out_fields(o, x);
 		memcpy(spp, o->S_pp, (size_t)n * sizeof *spp);
 		double *zk = zc + (size_t)k * (size_t)o->ob.wo.nphi;
 		dc_profile_circle(&o->ob.map, x, o->ob.wo.r, o->ob.wo.nphi, zk);
@@ -297,7 +298,7 @@ out:
 	return rc;
 }
 
-int obs_find_columns(const struct dc_steps_extra *ex, int nrows,
+int dc_obs_out_find_columns(const struct dc_steps_extra *ex, int nrows,
                      const double *v[DC_OBS_NCOL])
 {
 	for (int c = 0; c < DC_OBS_NCOL; c++) {
@@ -312,14 +313,14 @@ int obs_find_columns(const struct dc_steps_extra *ex, int nrows,
 	return -1;
 }
 
-struct dc_step_obs obs_row(const double *const v[DC_OBS_NCOL], int k)
+struct dc_step_obs dc_obs_out_row(const double *const v[DC_OBS_NCOL], int k)
 {
 	struct dc_step_obs so = { (int)v[0][k], v[1][k], (int)v[2][k], (int)v[3][k], 0,
 	                          v[4][k] };
 	return so;
 }
 
-int obs_load(struct obs_out *o, const char *dir, struct dc_step **rows_out, int *nrows_out,
+int dc_obs_out_load(struct dc_obs_out *o, const char *dir, struct dc_step **rows_out, int *nrows_out,
              char *err)
 {
 	struct dc_step *rows = NULL;
@@ -333,7 +334,7 @@ int obs_load(struct obs_out *o, const char *dir, struct dc_step **rows_out, int 
 	*nrows_out = 0;
 	snprintf(path, sizeof path, "%s/steps.csv", dir);
 	int rc = dc_steps_csv_read(path, &rows, &nrows, &ex, err);
-	if (rc == DC_OK && (miss = obs_find_columns(&ex, nrows, v)) >= 0) {
+	if (rc == DC_OK && (miss = dc_obs_out_find_columns(&ex, nrows, v)) >= 0) {
 		snprintf(err, DC_ERRLEN, "%.300s has no column '%s' (run 'dcone analyze' first)",
 		         path, dc_obs_column_name(miss));
 		rc = DC_EINVAL;
@@ -347,7 +348,7 @@ int obs_load(struct obs_out *o, const char *dir, struct dc_step **rows_out, int 
 	}
 	int j = 0;
 	for (int k = 0; rc == DC_OK && k < nrows; k++) {
-		struct dc_step_obs so = obs_row(v, k);
+		struct dc_step_obs so = dc_obs_out_row(v, k);
 		struct dc_cone cone[DC_OBS_CONE_CAP];
 		int nc = 0;
 		while (j < ncr && cr[j].step < rows[k].step)

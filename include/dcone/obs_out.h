@@ -1,14 +1,14 @@
 /* The observables' outputs that dcone run, dcone analyze and dcone plot
  * share: the per-step series, cones.csv, events.csv, summary.json,
  * profiles/ and figures/ of a run directory (docs/output.md). */
-#ifndef DCONE_CLI_OBS_OUT_H
-#define DCONE_CLI_OBS_OUT_H
+#ifndef DCONE_OBS_OUT_H
+#define DCONE_OBS_OUT_H
 
 #include "dcone/experiment.h"
 #include "dcone/io.h"
 #include "dcone/observe.h"
 
-struct obs_out {
+struct dc_obs_out {
 	const struct dc_sheet *sheet;
 	double R_r;                  /* the ring's innermost radius, drawn in the figures [mm] */
 	struct dc_observer ob;
@@ -20,55 +20,55 @@ struct obs_out {
 	double *r, *z_rad;           /* nr, 12 nr */
 };
 
-int obs_init(struct obs_out *o, const struct dc_sheet *s, const struct dc_ring *ring,
+int dc_obs_out_init(struct dc_obs_out *o, const struct dc_sheet *s, const struct dc_ring *ring,
              int cap, char *err);
-void obs_free(struct obs_out *o);
+void dc_obs_out_free(struct dc_obs_out *o);
 
 /* Observes positions x of a step and appends them to the series. */
-int obs_step(struct obs_out *o, int step, double eps, double force, const double *x,
+int dc_obs_out_step(struct dc_obs_out *o, int step, double eps, double force, const double *x,
              char *err);
 
 /* The steps.csv extra columns of the series (col: DC_OBS_NCOL entries). */
-void obs_columns(const struct obs_out *o, struct dc_column *col);
+void dc_obs_out_columns(const struct dc_obs_out *o, struct dc_column *col);
 
 /* Per-particle fields of x into S_rr, S_pp, S_rp, e_bend_density. */
-void obs_fields(struct obs_out *o, const double *x);
+void dc_obs_out_fields(struct dc_obs_out *o, const double *x);
 
 /* DIR/profiles/circ_step_NNNNNN.csv and radial_step_NNNNNN.csv of x. */
-int obs_write_profiles(struct obs_out *o, const char *dir, int step, const double *x,
+int dc_obs_out_write_profiles(struct dc_obs_out *o, const char *dir, int step, const double *x,
                        char *err);
 
 /* DIR/cones.csv, DIR/events.csv, DIR/summary.json (rows: the verdict, NULL
  * for none).  *sum (may be NULL) gets the summary. */
-int obs_write_tables(struct obs_out *o, const char *dir, const struct dc_step *rows,
+int dc_obs_out_write_tables(struct dc_obs_out *o, const char *dir, const struct dc_step *rows,
                      int nrows, struct dc_summary *sum, char *err);
 
 /* Positions of a step for the figures: DC_OK, or an error. */
-typedef int (*obs_positions_fn)(void *ctx, int step, double *x, char *err);
+typedef int (*dc_obs_out_positions_fn)(void *ctx, int step, double *x, char *err);
 
 /* DIR/figures/: force.png, energy.png, top_height.png, top_S_pp.png,
  * profiles.png.  rows: every step (eps, force, energies); avail: the steps
  * whose positions get() can return, ascending. */
-int obs_write_figures(struct obs_out *o, const char *dir, const struct dc_step *rows,
-                      int nrows, const int *avail, int navail, obs_positions_fn get,
+int dc_obs_out_write_figures(struct dc_obs_out *o, const char *dir, const struct dc_step *rows,
+                      int nrows, const int *avail, int navail, dc_obs_out_positions_fn get,
                       void *ctx, char *err);
 
 /* The observables' columns (dc_obs_column_name) among the extra columns ex
  * of a steps.csv of nrows rows: v[c] gets column c (nrows values).
  * Returns -1 if ex has them all, else the first c it lacks. */
-int obs_find_columns(const struct dc_steps_extra *ex, int nrows,
+int dc_obs_out_find_columns(const struct dc_steps_extra *ex, int nrows,
                      const double *v[DC_OBS_NCOL]);
 
-/* The observables of row k from the columns obs_find_columns() found
+/* The observables of row k from the columns dc_obs_out_find_columns() found
  * (n_arcs 0: the arcs are in cones.csv). */
-struct dc_step_obs obs_row(const double *const v[DC_OBS_NCOL], int k);
+struct dc_step_obs dc_obs_out_row(const double *const v[DC_OBS_NCOL], int k);
 
 /* Reads DIR/steps.csv (with the observables' columns) and DIR/cones.csv
  * back into o->ser; *rows (malloc'd) gets the rows. */
-int obs_load(struct obs_out *o, const char *dir, struct dc_step **rows, int *nrows,
+int dc_obs_out_load(struct dc_obs_out *o, const char *dir, struct dc_step **rows, int *nrows,
              char *err);
 
 /* mkdir DIR/sub. */
-int obs_mkdir(const char *dir, const char *sub, char *err);
+int dc_obs_out_mkdir(const char *dir, const char *sub, char *err);
 
-#endif /* DCONE_CLI_OBS_OUT_H */
+#endif /* DCONE_OBS_OUT_H */

@@ -1,0 +1,663 @@
+/* A run directory: the experiment run into DIR, or resumed from DIR's
+ * checkpoint (dcone/rundir.h, docs/output.md). */
+#include <dirent.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "dcone/dcone.h"
+#include "dcone/experiment.h"
+#include "dcone/forces.h"
+#include "dcone/io.h"
+#include "dcone/obs_out.h"
+#include "dcone/params.h"
+#include "dcone/rundir.h"
+
+/* The files a run writes, relative to DIR: paths are built from this list
+ * and mode FORCE clears exactly these (and the numbered files below). */
+enum run_file { RF_CASE, RF_JSON, RF_STEPS, RF_CHECKPOINT, RF_LOG, RF_CONES, RF_EVENTS,
+                RF_SUMMARY, RF_COUNT };
+static const char *const run_files[RF_COUNT] = {
+	[RF_CASE] = "case.ini",
+	[RF_JSON] = "params.json",
+	[RF_STEPS] = "steps.csv",
+	[RF_CHECKPOINT] = "checkpoint.bin",
+	[RF_LOG] = "log.txt",
+	[RF_CONES] = "cones.csv",
+	[RF_EVENTS] = "events.csv",
+	[RF_SUMMARY] = "summary.json",
+};
+static const char snapshot_dir[] = "snapshots";
+
+/* The numbered files of a run: DIR/SUB/PREFIX*SUFFIX. */
+static const struct { const char *sub, *prefix, *suffix; } run_series[] = {
+	{ "snapshots", "step_", ".dump" },
+	{ "profiles", "circ_step_", ".csv" },
+	{ "profiles", "radial_step_", ".csv" },
+	{ "figures", "", ".png" },
+};
+
+struct dc_rundir {
+	struct dc_rundir_opts o;
+	char dir[4096];
+	char path[RF_COUNT][4200];
+	struct dc_params p;
+	struct dc_params_prov *prov;
+	char fingerprint[DC_PARAMS_FINGERPRINT_LEN];
+	struct dc_experiment *ex;
+	struct dc_step *rows;    /* last step + 1 */
+	int nrows;
+	int first_step;          /* first step of this session */
+	struct dc_log *log;
+	double *f_contact, *e_stretch, *e_bend;  /* n: snapshot columns */
+	struct dc_obs_out obs;   /* the observables of every step so far */
+	int obs_ready;
+};
+
+static int file_exists(const char *path)
+{
+	struct stat sb;
+	return stat(path, &sb) == 0;
+}
+
+/* 1 if dir has an entry other than . and .., 0 if not, -1 on error. */
+static int dir_has_entries(const char *dir)
+{
+	DIR *d = opendir(dir);
+	struct dirent *e;
+	int found = 0;
+
+	if (!d)
+		return -1;
+	while (!found && (e = readdir(d)))
+		found = strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+	closedir(d);
+	return found;
+}
+
+/* For a new run: DIR must be absent, empty, or (mode FORCE) a directory. */
+static int check_new_dir(const char *dir, enum dc_rundir_mode mode, char *err)
+{
+	struct stat sb;
+
+	if (stat(dir, &sb) != 0)
+		return errno == ENOENT ? DC_OK : dc_io_errno(err, "cannot stat", dir);
+	if (!S_ISDIR(sb.st_mode)) {
+		snprintf(err, DC_ERRLEN, "cannot write the run into %.300s: it exists and is not "
+		         "a directory", dir);
+		return DC_EINVAL;
+	}
+	int has = dir_has_entries(dir);
+	if (has < 0)
+		return dc_io_errno(err, "cannot read directory", dir);
+	if (has && mode == DC_RUNDIR_NEW) {
+		snprintf(err, DC_ERRLEN, "%.300s is not empty", dir);
+		return DC_EEXIST;
+	}
+	return DC_OK;
+}
+
+/* Removes DIR/SUB/PREFIX*SUFFIX and PREFIX*SUFFIX.tmp. */
+static int clear_files(const char *dir, const char *sub, const char *prefix,
+                       const char *suffix, char *err)
+{
+	char path[4200], tsuf[32];
+	snprintf(path, sizeof path, "%s/%s", dir, sub);
+	snprintf(tsuf, sizeof tsuf, "%s.tmp", suffix);
+	DIR *d = opendir(path);
+	if (!d)
+		return errno == ENOENT ? DC_OK : dc_io_errno(err, "cannot read directory", path);
+	struct dirent *e;
+	int rc = DC_OK;
+	size_t lp = strlen(prefix), ls = strlen(suffix), lt = strlen(tsuf);
+	while (rc == DC_OK && (e = readdir(d))) {
+		size_t n = strlen(e->d_name);
+		int ours = strncmp(e->d_name, prefix, lp) == 0 &&
+		           ((n > lp + ls && strcmp(e->d_name + n - ls, suffix) == 0) ||
+		            (n > lp + lt && strcmp(e->d_name + n - lt, tsuf) == 0));
+		if (!ours)
+			continue;
+		char file[sizeof path + sizeof e->d_name + 2];
+		snprintf(file, sizeof file, "%s/%s", path, e->d_name);
+		if (remove(file) != 0)
+			rc = dc_io_errno(err, "cannot remove", file);
+	}
+	closedir(d);
+	return rc;
+}
+
+/* Mode FORCE: removes what an earlier run wrote, and only that. */
+static int clear_run(const struct dc_rundir *r, char *err)
+{
+	char path[4300];
+
+	for (int f = 0; f < RF_COUNT; f++) {
+		const char *names[2] = { r->path[f], path };
+		snprintf(path, sizeof path, "%s.tmp", r->path[f]);
+		for (int k = 0; k < 2; k++)
+			if (remove(names[k]) != 0 && errno != ENOENT)
+				return dc_io_errno(err, "cannot remove", names[k]);
+	}
+	int rc = DC_OK;
+	for (size_t k = 0; rc == DC_OK && k < sizeof run_series / sizeof run_series[0]; k++)
+		rc = clear_files(r->dir, run_series[k].sub, run_series[k].prefix,
+		                 run_series[k].suffix, err);
+	return rc;
+}
+
+/* ---- one step's output ---------------------------------------------------- */
+
+static int has_snapshot(const struct dc_params *p, int step)
+{
+	const int kh = dc_experiment_hold_step(p);
+	return step == 0 || step == dc_experiment_last_step(p) || (kh >= 0 && step == kh + 1) ||
+	       (p->dump_every > 0 && step % p->dump_every == 0);
+}
+
+static int write_snapshot(struct dc_rundir *r, int step, char *err)
+{
+	const struct dc_sheet *s = dc_experiment_sheet(r->ex);
+	const struct dc_ring *ring = dc_experiment_ring(r->ex);
+	const double *x = dc_experiment_positions(r->ex);
+	char path[4200];
+	const int n = s->n;
+
+	int rc = dc_snapshot_path(path, sizeof path, r->dir, step, err);
+	if (rc != DC_OK)
+		return rc;
+	memset(r->e_stretch, 0, (size_t)n * sizeof *r->e_stretch);
+	memset(r->e_bend, 0, (size_t)n * sizeof *r->e_bend);
+	dc_stretch_per_particle(&s->bonds, x, r->e_stretch);
+	dc_bend_per_particle(&s->trip, x, r->e_bend);
+	for (int i = 0; i < n; i++) {
+		double fp[3] = { 0, 0, 0 };
+		dc_ring_single(ring, x + 3 * i, fp);
+		r->f_contact[i] = sqrt(fp[0] * fp[0] + fp[1] * fp[1] + fp[2] * fp[2]);
+	}
+	dc_obs_out_fields(&r->obs, x);
+	const struct dc_column cols[] = {
+		{ "f_contact", r->f_contact },   /* |ring contact force| [N] */
+		{ "e_stretch", r->e_stretch },   /* [mJ], half of each bond */
+		{ "e_bend", r->e_bend },         /* [mJ], triplet to its middle */
+		{ "S_rr", r->obs.S_rr },         /* 2PK stress, reference polar frame [N/mm] */
+		{ "S_pp", r->obs.S_pp },
+		{ "S_rp", r->obs.S_rp },
+		{ "e_bend_density", r->obs.e_bend_density },  /* e_bend / A_0 [mJ/mm^2] */
+	};
+	rc = dc_dump_write(path, step, n, x, s->clamped, NULL, cols,
+	                   (int)(sizeof cols / sizeof cols[0]), err);
+	if (rc == DC_OK)
+		rc = dc_obs_out_write_profiles(&r->obs, r->dir, step, x, err);
+	return rc;
+}
+
+static int write_step(struct dc_rundir *r, const struct dc_step *st, char *err)
+{
+	const struct dc_params *p = &r->p;
+	struct dc_exp_state es;
+	int rc;
+
+	struct dc_column extra[DC_OBS_NCOL];
+	dc_obs_out_columns(&r->obs, extra);
+	rc = dc_steps_csv_write(r->path[RF_STEPS], r->rows, r->nrows, extra, DC_OBS_NCOL, err);
+	if (rc == DC_OK)
+		rc = dc_obs_out_write_tables(&r->obs, r->dir, r->rows, r->nrows, NULL, err);
+	if (rc == DC_OK && has_snapshot(p, st->step))
+		rc = write_snapshot(r, st->step, err);
+	if (rc == DC_OK) {
+		/* last: the checkpoint commits the step */
+		dc_experiment_get_state(r->ex, &es);
+		rc = dc_checkpoint_write(r->path[RF_CHECKPOINT], &es,
+		                         dc_experiment_sheet(r->ex)->n, r->rows, r->nrows,
+		                         r->fingerprint, err);
+	}
+	return rc;
+}
+
+static void log_step(struct dc_rundir *r, const struct dc_step *st)
+{
+	dc_log_printf(r->log,
+	              "step %d/%d eps %.6g d %.6g mm F %.9g N E_s %.6g E_b %.6g E_c %.6g mJ "
+	              "contacts %d residual %.3g N iterations %d %s stable %d shifted %d "
+	              "%.3f s",
+	              st->step, dc_experiment_last_step(&r->p), st->eps, st->d, st->force, st->E_stretch,
+	              st->E_bend, st->E_contact, st->n_contact, st->residual, st->iterations,
+	              st->converged ? "converged" : "NOT-CONVERGED", st->stable, st->n_shifted,
+	              st->seconds);
+	if (r->p.protocol == DC_PROTOCOL_DAMPED)
+		dc_log_printf(r->log, "step %d: t %.9g ms E_kin %.6g mJ", st->step, st->time,
+		              st->E_kin);
+}
+
+/* A line for the user, and for the log. */
+static void say(struct dc_rundir *r, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void say(struct dc_rundir *r, const char *fmt, ...)
+{
+	char msg[2 * DC_ERRLEN];
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	dc_log_printf(r->log, "%s", msg);
+	if (r->o.message)
+		r->o.message(r->o.ctx, msg);
+}
+
+/* ---- resume ---------------------------------------------------------------- */
+
+/* The observables of the steps the checkpoint holds, read back from
+ * steps.csv and cones.csv (written before the checkpoint, with %.17g, so
+ * they hold those steps exactly; the positions of earlier steps are not in
+ * the checkpoint, so they cannot be recomputed). */
+static int restore_obs(struct dc_rundir *r, char *err)
+{
+	struct dc_step *rows = NULL;
+	struct dc_steps_extra ex = { 0 };
+	struct dc_cone_row *cr = NULL;
+	int nrows = 0, ncr = 0, miss;
+	const double *v[DC_OBS_NCOL];
+	int rc = dc_steps_csv_read(r->path[RF_STEPS], &rows, &nrows, &ex, err);
+	if (rc == DC_OK && nrows < r->nrows) {
+		snprintf(err, DC_ERRLEN, "cannot resume: %.300s has %d steps, the checkpoint %d",
+		         r->path[RF_STEPS], nrows, r->nrows);
+		rc = DC_EINVAL;
+	}
+	if (rc == DC_OK && (miss = dc_obs_out_find_columns(&ex, nrows, v)) >= 0) {
+		snprintf(err, DC_ERRLEN, "cannot resume: %.300s has no column '%s'",
+		         r->path[RF_STEPS], dc_obs_column_name(miss));
+		rc = DC_EINVAL;
+	}
+	if (rc == DC_OK)
+		rc = dc_cones_csv_read(r->path[RF_CONES], &cr, &ncr, err);
+	int j = 0;
+	for (int k = 0; rc == DC_OK && k < r->nrows; k++) {
+		struct dc_step_obs so = dc_obs_out_row(v, k);
+		struct dc_cone cone[DC_OBS_CONE_CAP];
+		int nc = 0, nmaj = 0;
+		for (; j < ncr && cr[j].step == k; j++)
+			if (nc < DC_OBS_CONE_CAP) {
+				nmaj += cr[j].c.major;
+				cone[nc++] = cr[j].c;
+			}
+		so.n_arcs = nc;
+		if (rows[k].step != k || nmaj != so.n_cones ||
+		    memcmp(&rows[k].eps, &r->rows[k].eps, sizeof rows[k].eps) != 0) {
+			snprintf(err, DC_ERRLEN, "cannot resume: step %d of %.300s or %s does not match "
+			         "the checkpoint", k, r->path[RF_STEPS], run_files[RF_CONES]);
+			rc = DC_EINVAL;
+			break;
+		}
+		rc = dc_obs_series_push(&r->obs.ser, k, r->rows[k].eps, r->rows[k].force, &so, cone,
+		                        nc, err);
+	}
+	free(rows);
+	free(cr);
+	dc_steps_extra_free(&ex);
+	return rc;
+}
+
+/* ---- figures ---------------------------------------------------------------- */
+
+/* Positions for the figures: the current step from memory, others from
+ * their snapshots. */
+static int run_positions(void *ctx, int step, double *x, char *err)
+{
+	struct dc_rundir *r = ctx;
+	const int n = dc_experiment_sheet(r->ex)->n;
+	if (r->nrows > 0 && step == r->rows[r->nrows - 1].step) {
+		memcpy(x, dc_experiment_positions(r->ex), 3 * (size_t)n * sizeof *x);
+		return DC_OK;
+	}
+	return dc_snapshot_read(r->dir, step, n, x, err);
+}
+
+/* DIR/figures/ from the steps so far (at the end and at an interruption). */
+static int write_figures(struct dc_rundir *r, char *err)
+{
+	int *avail = malloc((size_t)(r->nrows > 0 ? r->nrows : 1) * sizeof *avail);
+	int na = 0;
+	if (!avail || r->nrows < 1) {
+		free(avail);
+		if (r->nrows < 1)
+			return DC_OK;
+		snprintf(err, DC_ERRLEN, "figures: out of memory");
+		return DC_ENOMEM;
+	}
+	for (int k = 0; k < r->nrows; k++)
+		if (has_snapshot(&r->p, r->rows[k].step) || k == r->nrows - 1)
+			avail[na++] = r->rows[k].step;
+	char msg[DC_ERRLEN];
+	int rc = dc_obs_out_write_figures(&r->obs, r->dir, r->rows, r->nrows, avail, na,
+	                                  run_positions, r, msg);
+	free(avail);
+	if (rc != DC_OK) {
+		snprintf(err, DC_ERRLEN, "figures: %.480s", msg);
+		dc_log_printf(r->log, "error: %s", err);
+	} else {
+		dc_log_printf(r->log, "figures written to %s/figures", r->dir);
+	}
+	return rc;
+}
+
+/* ---- open ------------------------------------------------------------------ */
+
+int dc_rundir_load_params(const char *dir, struct dc_params *p,
+                          struct dc_params_prov *prov, char *err)
+{
+	char ini[4200];
+	if (snprintf(ini, sizeof ini, "%s/%s", dir, run_files[RF_CASE]) >= (int)sizeof ini) {
+		snprintf(err, DC_ERRLEN, "run directory name too long: %.300s", dir);
+		return DC_EINVAL;
+	}
+	dc_params_defaults(p);
+	if (prov)
+		dc_params_prov_init(prov);
+	int rc = dc_params_load_ini(p, prov, ini, err);
+	if (rc == DC_OK)
+		rc = dc_params_resolve(p, prov, err);
+	return rc;
+}
+
+/* The checkpoint of a resume into r (after the experiment is built). */
+static int load_checkpoint(struct dc_rundir *r, struct dc_checkpoint *ck, char *err)
+{
+	const int n = dc_experiment_sheet(r->ex)->n;
+	int rc = dc_checkpoint_read(r->path[RF_CHECKPOINT], n, r->fingerprint, ck, err);
+	if (rc == DC_OK && ck->nrows != ck->st.next_step) {
+		snprintf(err, DC_ERRLEN, "%.300s holds %d steps but continues at step %d",
+		         r->path[RF_CHECKPOINT], ck->nrows, ck->st.next_step);
+		rc = DC_EINVAL;
+	}
+	if (rc == DC_OK)
+		rc = dc_experiment_set_state(r->ex, &ck->st, err);
+	return rc;
+}
+
+/* The buffers of the run and the observables; for a resume the rows and
+ * observables of the checkpoint's steps. */
+static int alloc_run(struct dc_rundir *r, const struct dc_checkpoint *ck, char *err)
+{
+	const int n = dc_experiment_sheet(r->ex)->n;
+	r->rows = calloc((size_t)dc_experiment_last_step(&r->p) + 1, sizeof *r->rows);
+	r->f_contact = malloc((size_t)n * sizeof *r->f_contact);
+	r->e_stretch = malloc((size_t)n * sizeof *r->e_stretch);
+	r->e_bend = malloc((size_t)n * sizeof *r->e_bend);
+	if (!r->rows || !r->f_contact || !r->e_stretch || !r->e_bend) {
+		snprintf(err, DC_ERRLEN, "out of memory for %d particles", n);
+		return DC_ENOMEM;
+	}
+	int rc = dc_obs_out_init(&r->obs, dc_experiment_sheet(r->ex), dc_experiment_ring(r->ex),
+	                         dc_experiment_last_step(&r->p) + 1, err);
+	if (rc != DC_OK)
+		return rc;
+	r->obs_ready = 1;
+	if (ck) {
+		memcpy(r->rows, ck->rows, (size_t)ck->nrows * sizeof *r->rows);
+		r->nrows = ck->nrows;
+		r->first_step = ck->st.next_step;
+	}
+	return DC_OK;
+}
+
+static void rundir_free(struct dc_rundir *r)
+{
+	if (!r)
+		return;
+	dc_experiment_destroy(r->ex);
+	free(r->rows);
+	free(r->f_contact);
+	free(r->e_stretch);
+	free(r->e_bend);
+	free(r->prov);
+	if (r->obs_ready)
+		dc_obs_out_free(&r->obs);
+	free(r);
+}
+
+int dc_rundir_open(struct dc_rundir **rd, const struct dc_rundir_opts *o,
+                   const struct dc_params *p, const struct dc_params_prov *prov,
+                   int *input_error, char *err)
+{
+	struct dc_checkpoint ck = { 0 };
+	int bad = 1, rc = DC_OK;
+
+	*rd = NULL;
+	struct dc_rundir *r = calloc(1, sizeof *r);
+	if (r)
+		r->prov = malloc(sizeof *r->prov);
+	if (!r || !r->prov) {
+		rundir_free(r);
+		if (input_error)
+			*input_error = 0;
+		snprintf(err, DC_ERRLEN, "out of memory");
+		return DC_ENOMEM;
+	}
+	r->o = *o;
+	r->p = *p;
+	if (prov)
+		*r->prov = *prov;
+	else
+		dc_params_prov_init(r->prov);
+	if (!o->dir || o->dir[0] == '\0' ||
+	    snprintf(r->dir, sizeof r->dir, "%s", o->dir) >= (int)sizeof r->dir) {
+		snprintf(err, DC_ERRLEN, "bad run directory name '%.300s'", o->dir ? o->dir : "");
+		rc = DC_EINVAL;
+	}
+	r->o.dir = r->dir;
+	for (int f = 0; rc == DC_OK && f < RF_COUNT; f++)
+		if (snprintf(r->path[f], sizeof r->path[f], "%s/%s", r->dir, run_files[f]) >=
+		    (int)sizeof r->path[f]) {
+			snprintf(err, DC_ERRLEN, "run directory name too long: %.300s", r->dir);
+			rc = DC_EINVAL;
+		}
+	if (rc == DC_OK && o->mode == DC_RUNDIR_RESUME) {
+		if (!file_exists(r->dir)) {
+			snprintf(err, DC_ERRLEN, "cannot resume: %.300s does not exist", r->dir);
+			rc = DC_EINVAL;
+		} else if (!file_exists(r->path[RF_CHECKPOINT])) {
+			snprintf(err, DC_ERRLEN, "cannot resume: %.300s has no %s, so there is "
+			         "nothing to resume", r->dir, run_files[RF_CHECKPOINT]);
+			rc = DC_EINVAL;
+		}
+	} else if (rc == DC_OK) {
+		rc = check_new_dir(r->dir, o->mode, err);
+	}
+	if (rc == DC_OK) {
+		bad = 0;
+		rc = dc_params_fingerprint(&r->p, r->fingerprint, sizeof r->fingerprint);
+		if (rc != DC_OK)
+			snprintf(err, DC_ERRLEN, "the parameter fingerprint does not fit");
+	}
+	if (rc == DC_OK) {
+		rc = dc_experiment_create(&r->ex, &r->p, err);
+		bad = rc == DC_EINVAL;
+	}
+	if (rc == DC_OK && o->mode == DC_RUNDIR_RESUME) {
+		rc = load_checkpoint(r, &ck, err);
+		bad = rc != DC_OK;
+	}
+	if (rc == DC_OK) {
+		/* from here on a failure is the job's: memory, or a steps.csv or
+		 * cones.csv that disagrees with the checkpoint (a damaged run) */
+		bad = 0;
+		rc = alloc_run(r, o->mode == DC_RUNDIR_RESUME ? &ck : NULL, err);
+		if (rc == DC_OK && o->mode == DC_RUNDIR_RESUME)
+			rc = restore_obs(r, err);
+	}
+	dc_checkpoint_free(&ck);
+	if (input_error)
+		*input_error = rc != DC_OK && bad;
+	if (rc != DC_OK) {
+		rundir_free(r);
+		return rc;
+	}
+	*rd = r;
+	return DC_OK;
+}
+
+/* ---- run ------------------------------------------------------------------- */
+
+/* The first writes: DIR, case.ini, params.json, the log. */
+static int open_dir(struct dc_rundir *r, char *err)
+{
+	const int resume = r->o.mode == DC_RUNDIR_RESUME;
+	char sub[4200];
+
+	int rc = dc_io_mkdirs(r->dir, err);
+	if (rc == DC_OK && r->o.mode == DC_RUNDIR_FORCE)
+		rc = clear_run(r, err);
+	snprintf(sub, sizeof sub, "%s/%s", r->dir, snapshot_dir);
+	if (rc == DC_OK)
+		rc = dc_io_mkdir(sub, err);
+	if (rc == DC_OK && !resume)
+		rc = dc_params_write_ini(r->path[RF_CASE], &r->p, r->prov, err);
+	if (rc == DC_OK)
+		rc = dc_params_write_json(r->path[RF_JSON], &r->p, dc_experiment_sheet(r->ex), err);
+	if (rc == DC_OK)
+		rc = dc_log_open(&r->log, r->dir, err);
+	return rc;
+}
+
+static void log_start(struct dc_rundir *r)
+{
+	const struct dc_sheet *s = dc_experiment_sheet(r->ex);
+
+	if (r->o.command)
+		dc_log_printf(r->log, "dcone %s: %s", dc_version(), r->o.command);
+	if (r->first_step > 0)
+		dc_log_printf(r->log, "resuming %s at step %d of %d", r->dir, r->first_step,
+		              r->p.steps);
+	else
+		dc_log_printf(r->log, "new run in %s: %d load steps", r->dir, r->p.steps);
+	for (int i = 0; i < dc_params_count(); i++) {
+		char val[64], src[DC_WHERE_LEN + 32];
+		dc_params_format_value(&r->p, i, val, sizeof val);
+		dc_params_source(r->prov, i, src, sizeof src);
+		dc_log_printf(r->log, "  %s = %s (%s)", dc_params_info(i)->key, val, src);
+	}
+	dc_log_printf(r->log, "sheet: %d particles, %d bonds, %d triplets, %d clamped", s->n,
+	              s->bonds.n, s->trip.n, s->n_clamped);
+}
+
+/* The steps left.  DC_OK at the last step, else as dc_rundir_run. */
+static int run_steps(struct dc_rundir *r, char *err)
+{
+	const struct dc_params *p = &r->p;
+	char msg[DC_ERRLEN];
+
+	const int kh = dc_experiment_hold_step(p), last = dc_experiment_last_step(p);
+	while (dc_experiment_next_index(r->ex) <= last) {
+		struct dc_step st;
+		int rc = dc_experiment_next(r->ex, &st, msg);
+		if (rc != DC_OK) {
+			snprintf(err, DC_ERRLEN, "step %d failed: %.400s", dc_experiment_next_index(r->ex),
+			         msg);
+			return rc;
+		}
+		r->rows[r->nrows++] = st;
+		rc = dc_obs_out_step(&r->obs, st.step, st.eps, st.force, dc_experiment_positions(r->ex),
+		                     msg);
+		if (rc != DC_OK) {
+			snprintf(err, DC_ERRLEN, "step %d: observables: %.400s", st.step, msg);
+			return rc;
+		}
+		rc = write_step(r, &st, msg);
+		if (rc != DC_OK) {
+			snprintf(err, DC_ERRLEN, "step %d: %.450s", st.step, msg);
+			return rc;
+		}
+		log_step(r, &st);
+		if (kh >= 0 && st.step == kh + 1)
+			say(r, "hold at eps %.6g for %.6g ms: F %.9g -> %.9g N (change %.3g N), "
+			    "E_kin %.3g mJ", st.eps, st.time - r->rows[kh].time, r->rows[kh].force,
+			    st.force, st.force - r->rows[kh].force, st.E_kin);
+		if (!st.converged) {
+			say(r, "warning: step %d (eps %.6g) did not converge: residual %.3g N > "
+			    "ftol %.3g N after %d iterations", st.step, st.eps, st.residual,
+			    p->ftol, st.iterations);
+			if (p->on_fail == DC_ON_FAIL_STOP) {
+				snprintf(err, DC_ERRLEN, "stopped after step %d because on_fail = stop",
+				         st.step);
+				return DC_ENOCONV;
+			}
+		}
+		if (r->o.progress)
+			r->o.progress(r->o.ctx, &st, r->first_step, last);
+		if (r->o.stop && *r->o.stop) {
+			snprintf(err, DC_ERRLEN, "interrupted at step %d", st.step);
+			return DC_EINTR;
+		}
+	}
+	return DC_OK;
+}
+
+int dc_rundir_run(struct dc_rundir *r, char *err)
+{
+	char ferr[DC_ERRLEN];
+
+	if (dc_rundir_complete(r))
+		return DC_OK;
+	int rc = open_dir(r, err);
+	if (rc != DC_OK)
+		return rc;
+	log_start(r);
+	rc = run_steps(r, err);
+	if (rc != DC_OK)
+		dc_log_printf(r->log, "%s", err);
+	int frc = write_figures(r, ferr);
+	if (frc != DC_OK && rc == DC_OK) {
+		memcpy(err, ferr, DC_ERRLEN);
+		rc = frc;
+	}
+	return rc;
+}
+
+int dc_rundir_complete(const struct dc_rundir *r)
+{
+	return dc_experiment_next_index(r->ex) > dc_experiment_last_step(&r->p);
+}
+
+const struct dc_step *dc_rundir_rows(const struct dc_rundir *r, int *nrows)
+{
+	*nrows = r->nrows;
+	return r->rows;
+}
+
+int dc_rundir_first_step(const struct dc_rundir *r) { return r->first_step; }
+
+const struct dc_params *dc_rundir_params(const struct dc_rundir *r) { return &r->p; }
+
+int dc_rundir_all_converged(const struct dc_rundir *r)
+{
+	for (int i = 0; i < r->nrows; i++)
+		if (!r->rows[i].converged)
+			return 0;
+	return 1;
+}
+
+void dc_rundir_log(struct dc_rundir *r, const char *fmt, ...)
+{
+	char msg[2 * DC_ERRLEN];
+	va_list ap;
+
+	if (!r || !r->log)
+		return;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	dc_log_printf(r->log, "%s", msg);
+}
+
+int dc_rundir_close(struct dc_rundir *r, char *err)
+{
+	int rc = DC_OK;
+	if (r && r->log)
+		rc = dc_log_close(r->log, err);
+	rundir_free(r);
+	return rc;
+}
