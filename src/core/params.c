@@ -8,11 +8,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <ini.h>
-
 #include "dcone/forces.h"
 #include "dcone/io.h"
 #include "dcone/params.h"
+#include "io/ini.h"
 
 static const char *const law_names[] = { "hooke", "hertz", NULL };
 static const char *const solver_names[] = { "newton", "fire", NULL };
@@ -500,108 +499,42 @@ int dc_params_set(struct dc_params *p, struct dc_params_prov *prov, const char *
 
 /* ---- INI case files --------------------------------------------------------- */
 
-enum { INI_FILE_MAX = 1 << 20 };
-
-/* The file in memory, served to inih line by line, so that the handler
- * knows the line number (Debian's libinih is built without
- * INI_HANDLER_LINENO) and an error can quote the line. */
+/* What dc_params_load_ini's handler works on: copies, so that p and prov
+ * are untouched on error. */
 struct ini_ctx {
 	const char *path;
-	char *text;
-	size_t len, pos;
-	int line;                 /* line last handed to inih, from 1 */
-	struct dc_params p;       /* work on copies: untouched on error */
+	struct dc_params p;
 	struct dc_params_prov prov;
 	int seen[DC_PARAMS_MAX];  /* line that set each key, 0 if none */
-	int err_line;             /* first line with an error, 0 if none */
-	char err[DC_ERRLEN];
 };
 
-static void ctx_error(struct ini_ctx *c, int line, const char *msg)
-{
-	if (c->err_line == 0 || line < c->err_line) {
-		c->err_line = line;
-		snprintf(c->err, sizeof c->err, "%s", msg);
-	}
-}
-
-/* Text of line n (from 1), without its newline. */
-static void line_text(const struct ini_ctx *c, int n, char *buf, size_t len)
-{
-	size_t pos = 0;
-	for (int k = 1; k < n && pos < c->len; pos++)
-		if (c->text[pos] == '\n')
-			k++;
-	size_t end = pos;
-	while (end < c->len && c->text[end] != '\n' && c->text[end] != '\r')
-		end++;
-	size_t w = end - pos < len - 1 ? end - pos : len - 1;
-	memcpy(buf, c->text + pos, w);
-	buf[w] = '\0';
-}
-
-/* fgets for inih.  Leading blanks are dropped, so that an indented key is
- * a key (inih would take it for the continuation of the value before it:
- * dcone has no multi-line values).  A line too long for inih's buffer
- * would be split into two lines by inih; it is reported instead (and
- * skipped). */
-static char *ini_reader_fn(char *str, int num, void *stream)
-{
-	struct ini_ctx *c = stream;
-	if (c->pos >= c->len || num < 2)
-		return NULL;
-	size_t end = c->pos;
-	while (end < c->len && c->text[end] != '\n')
-		end++;
-	size_t next = end + (end < c->len);  /* past its newline */
-	while (c->pos < end && (c->text[c->pos] == ' ' || c->text[c->pos] == '\t'))
-		c->pos++;
-	size_t n = next - c->pos;
-	c->line++;
-	if (n > (size_t)num - 1) {
-		char msg[DC_ERRLEN];
-		snprintf(msg, sizeof msg, "%.300s line %d is longer than %d characters",
-		         c->path, c->line, num - 3);
-		ctx_error(c, c->line, msg);
-		str[0] = '\n';
-		str[1] = '\0';
-	} else {
-		memcpy(str, c->text + c->pos, n);
-		str[n] = '\0';
-	}
-	c->pos = next;
-	return str;
-}
-
 static int ini_handler_fn(void *user, const char *section, const char *name,
-                          const char *value)
+                          const char *value, int line, char *err)
 {
 	struct ini_ctx *c = user;
-	char where[DC_WHERE_LEN], msg[DC_ERRLEN];
+	char where[DC_WHERE_LEN];
 	(void)section;  /* sections only group keys: see params.h */
 
-	snprintf(where, sizeof where, "%.200s line %d", c->path, c->line);
+	if (!name)
+		return DC_OK;
+	snprintf(where, sizeof where, "%.200s line %d", c->path, line);
 	int i = dc_params_index(name);
 	if (i >= 0 && c->seen[i]) {
-		snprintf(msg, sizeof msg, "%s is set twice (%.300s lines %d and %d)", name,
-		         c->path, c->seen[i], c->line);
-		ctx_error(c, c->line, msg);
-		return 0;
+		snprintf(err, DC_ERRLEN, "%s is set twice (%.300s lines %d and %d)", name,
+		         c->path, c->seen[i], line);
+		return DC_EINVAL;
 	}
-	if (dc_params_set(&c->p, &c->prov, name, value, where, msg) != DC_OK) {
-		ctx_error(c, c->line, msg);
-		return 0;
-	}
-	c->seen[i] = c->line;
-	return 1;
+	int rc = dc_params_set(&c->p, &c->prov, name, value, where, err);
+	if (rc != DC_OK)
+		return rc;
+	c->seen[i] = line;
+	return DC_OK;
 }
 
 int dc_params_load_ini(struct dc_params *p, struct dc_params_prov *prov, const char *path,
                        char *err)
 {
 	struct ini_ctx *c = calloc(1, sizeof *c);
-	FILE *fp;
-	int rc = DC_OK;
 
 	if (!c) {
 		snprintf(err, DC_ERRLEN, "out of memory reading case file '%.300s'", path);
@@ -611,59 +544,12 @@ int dc_params_load_ini(struct dc_params *p, struct dc_params_prov *prov, const c
 	c->p = *p;
 	if (prov)
 		c->prov = *prov;
-	fp = fopen(path, "rb");
-	if (!fp) {
-		snprintf(err, DC_ERRLEN, "cannot read case file '%.300s': %s", path, strerror(errno));
-		free(c);
-		return DC_EIO;
-	}
-	c->text = malloc(INI_FILE_MAX + 1);
-	if (!c->text) {
-		fclose(fp);
-		free(c);
-		snprintf(err, DC_ERRLEN, "out of memory reading case file '%.300s'", path);
-		return DC_ENOMEM;
-	}
-	c->len = fread(c->text, 1, INI_FILE_MAX + 1, fp);
-	if (ferror(fp)) {
-		snprintf(err, DC_ERRLEN, "cannot read case file '%.300s': %s", path, strerror(errno));
-		rc = DC_EIO;
-	} else if (c->len > INI_FILE_MAX) {
-		snprintf(err, DC_ERRLEN, "case file '%.300s' is larger than %d bytes", path,
-		         INI_FILE_MAX);
-		rc = DC_EINVAL;
-	} else if (memchr(c->text, '\0', c->len)) {
-		snprintf(err, DC_ERRLEN, "case file '%.300s' is not a text file (it holds NUL bytes)",
-		         path);
-		rc = DC_EINVAL;
-	}
-	fclose(fp);
-	if (rc == DC_OK) {
-		int bad = ini_parse_stream(ini_reader_fn, c, ini_handler_fn, c);
-		if (bad < 0) {
-			snprintf(err, DC_ERRLEN, "out of memory parsing case file '%.300s'", path);
-			rc = DC_ENOMEM;
-		} else if (bad > 0 || c->err_line > 0) {
-			/* inih reports the first bad line; the handler has explained
-			 * it unless it is a line inih could not parse at all */
-			if (c->err_line > 0 && (bad == 0 || c->err_line <= bad)) {
-				snprintf(err, DC_ERRLEN, "%s", c->err);
-			} else {
-				char text[128];
-				line_text(c, bad, text, sizeof text);
-				snprintf(err, DC_ERRLEN,
-				         "%.300s line %d: expected 'KEY = VALUE' or '[section]', got '%s'",
-				         path, bad, text);
-			}
-			rc = DC_EINVAL;
-		}
-	}
+	int rc = dc_ini_parse(path, "case file", ini_handler_fn, c, NULL, NULL, err);
 	if (rc == DC_OK) {
 		*p = c->p;
 		if (prov)
 			*prov = c->prov;
 	}
-	free(c->text);
 	free(c);
 	return rc;
 }
