@@ -51,6 +51,10 @@ int dc_io_mkdir(const char *path, char *err);
 /* The same with every missing parent (mkdir -p). */
 int dc_io_mkdirs(const char *path, char *err);
 
+/* 1 if directory dir has an entry other than . and .., 0 if not, -1 (errno
+ * set) if it cannot be read. */
+int dc_io_dir_has_entries(const char *dir);
+
 /* ---- named columns -------------------------------------------------------
  * An extra column of a table: steps.csv's further per-step quantities, or a
  * snapshot's per-particle quantities.  v has one value per row (per step,

@@ -1,5 +1,6 @@
 /* Atomic file output: PATH.tmp, fflush, fsync, rename, fsync of the
  * directory.  Every writer of src/io goes through dc_atomic_write. */
+#include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <stdio.h>
@@ -34,6 +35,20 @@ int dc_io_mkdir(const char *path, char *err)
 		return DC_EIO;
 	}
 	return dc_io_errno(err, "cannot create directory", path);
+}
+
+int dc_io_dir_has_entries(const char *dir)
+{
+	DIR *d = opendir(dir);
+	struct dirent *e;
+	int found = 0;
+
+	if (!d)
+		return -1;
+	while (!found && (e = readdir(d)))
+		found = strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
+	closedir(d);
+	return found;
 }
 
 int dc_io_mkdirs(const char *path, char *err)

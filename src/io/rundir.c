@@ -64,21 +64,6 @@ static int file_exists(const char *path)
 	return stat(path, &sb) == 0;
 }
 
-/* 1 if dir has an entry other than . and .., 0 if not, -1 on error. */
-static int dir_has_entries(const char *dir)
-{
-	DIR *d = opendir(dir);
-	struct dirent *e;
-	int found = 0;
-
-	if (!d)
-		return -1;
-	while (!found && (e = readdir(d)))
-		found = strcmp(e->d_name, ".") != 0 && strcmp(e->d_name, "..") != 0;
-	closedir(d);
-	return found;
-}
-
 /* For a new run: DIR must be absent, empty, or (mode FORCE) a directory. */
 static int check_new_dir(const char *dir, enum dc_rundir_mode mode, char *err)
 {
@@ -91,7 +76,7 @@ static int check_new_dir(const char *dir, enum dc_rundir_mode mode, char *err)
 		         "a directory", dir);
 		return DC_EINVAL;
 	}
-	int has = dir_has_entries(dir);
+	int has = dc_io_dir_has_entries(dir);
 	if (has < 0)
 		return dc_io_errno(err, "cannot read directory", dir);
 	if (has && mode == DC_RUNDIR_NEW) {

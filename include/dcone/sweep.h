@@ -1,0 +1,198 @@
+/* Parameter sweeps (docs/sweep.md): a plan names base parameters and the
+ * swept ones; each point of the plan is an ordinary run directory
+ * DIR/pNNNN (dcone/rundir.h), run in parallel by forked processes or by the
+ * tasks of a SLURM job array, resumable point by point; DIR/sweep.csv is
+ * built from what the points wrote.
+ *
+ * A sweep directory DIR holds
+ *   plan.ini     the plan, byte for byte as given (what a resume, a SLURM
+ *                task and --collect read: they need nothing else)
+ *   points.csv   point,dir and the swept keys' values, one row per point
+ *   pNNNN/       point N's run directory, and pNNNN/point.json its outcome
+ *   sweep.csv    one row per point: parameters, status, summary observables
+ *   slurm/       sweep.sbatch and the tasks' output (with --slurm)
+ *
+ * Typical use (what dcone sweep does):
+ *	dc_plan_load(&pl, "plan.ini", err);                 writes nothing
+ *	dc_sweep_prepare(&pl, dir, &resumed, err);          DIR, plan.ini, points.csv
+ *	dc_sweep_run(&pl, dir, &opts, &counts, err);        the points, sweep.csv
+ */
+#ifndef DCONE_SWEEP_H
+#define DCONE_SWEEP_H
+
+#include <signal.h>
+#include <stddef.h>
+
+#include "dcone/dcone.h"
+#include "dcone/params.h"
+
+/* ---- the plan ---------------------------------------------------------------
+ * An INI file.  [base] (or keys before any section): one value per key, as
+ * in a case file.  [sweep]: every key is an axis of its own; the points are
+ * all combinations of the axes.  [zip] or [zip NAME]: the keys of one such
+ * section are one axis, varied together (lists of equal length).  Values of
+ * a swept key:
+ *   v1, v2, v3            a list (numbers, or names for keys that take one)
+ *   lin(FIRST, LAST, N)   N values evenly spaced from FIRST to LAST
+ *   log(FIRST, LAST, N)   N values in equal ratios from FIRST to LAST (> 0)
+ *   range(FIRST, LAST, STEP)   FIRST, FIRST + STEP, ... up to LAST
+ * [sbatch]: options of the SLURM batch script, `KEY = VALUE` for
+ * `#SBATCH --KEY=VALUE`.  A parameter may be set once in a plan.  Point k
+ * takes axis values in reading order with the last axis varying fastest
+ * (nested loops in the order the axes appear). */
+enum { DC_PLAN_MAX_POINTS = 100000 };
+
+struct dc_plan_key {
+	int param;             /* its row in the parameter table (params.h) */
+	int axis;              /* the axis it belongs to */
+	int line;              /* its line in the plan */
+	int nval;
+	char **val;            /* the values as text: a list's as written, lin/log/range's
+	                          the shortest text that reads back to the value */
+};
+
+struct dc_plan_opt {       /* one [sbatch] option */
+	char *key, *value;
+	int line;
+};
+
+struct dc_plan {
+	char *path;
+	char *text;            /* the plan's bytes (NUL-terminated), len of them */
+	size_t len;
+	struct dc_params base; /* the defaults and [base], not resolved */
+	struct dc_params_prov prov;
+	int nkey;
+	struct dc_plan_key *key;   /* the swept keys, in file order */
+	int naxis;
+	int *axis_len;         /* values per axis */
+	int npoints;           /* product of axis_len (1 without axes) */
+	int nsbatch;
+	struct dc_plan_opt *sbatch;
+};
+
+/* Reads and checks a plan: every value must be one its key accepts
+ * (dc_params_set), the rules between keys are left to each point (a point
+ * that breaks one fails, the others run).  Errors name the file, line, key
+ * and value: "plan.ini line 7: h = 'log(0.05, 0.2)': log() takes 3
+ * arguments (FIRST, LAST, N), got 2".  On error *pl holds nothing. */
+int dc_plan_load(struct dc_plan *pl, const char *path, char *err);
+void dc_plan_free(struct dc_plan *pl);
+
+/* Index into key j's values at point k. */
+int dc_plan_value_index(const struct dc_plan *pl, int k, int j);
+
+/* The parameters of point k (base and its values, sources "PLAN line N"),
+ * not resolved.  prov may be NULL. */
+int dc_plan_point(const struct dc_plan *pl, int k, struct dc_params *p,
+                  struct dc_params_prov *prov, char *err);
+
+/* DC_OK if plans a and b have the same points with the same parameters
+ * (the fingerprints of dc_params_fingerprint, point by point; comments,
+ * layout and [sbatch] may differ), else DC_EINVAL with the first
+ * difference: "point 3 has R_r = 30 in a.ini (line 8), 31 in b.ini (line 8)". */
+int dc_plan_same(const struct dc_plan *a, const struct dc_plan *b, char *err);
+
+/* ---- the points ------------------------------------------------------------- */
+
+enum dc_point_status {
+	DC_POINT_PENDING = 0,  /* not run, or interrupted: the next run resumes it */
+	DC_POINT_DONE,         /* every step done, every step converged */
+	DC_POINT_NOCONV,       /* a step did not converge (on_fail = stop: the run stopped there) */
+	DC_POINT_FAILED        /* the point could not run: bad parameters, an error */
+};
+/* "pending", "done", "not-converged", "failed". */
+const char *dc_point_status_name(int status);
+
+struct dc_point_result {
+	int status;               /* enum dc_point_status */
+	char message[DC_ERRLEN];  /* why, for not-converged and failed ("" else) */
+};
+
+/* "DIR/p0003" for point 3 (four digits at least).  DC_EINVAL if it does
+ * not fit. */
+int dc_sweep_point_dir(char *buf, size_t len, const char *dir, int k, char *err);
+
+/* DIR/pNNNN/point.json: the outcome of point k, written atomically when
+ * the point ends; read back with dc_point_result_read (DC_EIO with errno
+ * ENOENT, and res pending, if there is none). */
+int dc_point_result_write(const char *dir, int k, const struct dc_point_result *res,
+                          char *err);
+int dc_point_result_read(const char *dir, int k, struct dc_point_result *res, char *err);
+
+/* Runs (or resumes, or skips) point k of the sweep in DIR, in this
+ * process: takes the point's lock (DIR/pNNNN/point.lock, waiting while
+ * another process holds it), then skips a point that has ended (done and
+ * not-converged always, failed unless retry_failed), resumes one that has a
+ * checkpoint, and starts the others afresh; records the outcome in
+ * point.json.  *res gets it.  Returns DC_OK when the outcome is recorded
+ * (whatever it is), DC_EINTR when *stop stopped the point (it stays
+ * pending), another code if the outcome could not be recorded. */
+int dc_sweep_run_point(const struct dc_plan *pl, const char *dir, int k, int retry_failed,
+                       const volatile sig_atomic_t *stop, struct dc_point_result *res,
+                       char *err);
+
+/* ---- the sweep directory ------------------------------------------------------ */
+
+/* A new sweep: creates DIR (absent or empty), writes DIR/plan.ini (the
+ * plan's bytes) and DIR/points.csv; *resumed = 0.  An existing sweep: DIR
+ * must hold a plan.ini with the same points (dc_plan_same), else
+ * DC_EINVAL "the plan changed: ..."; writes nothing; *resumed = 1.  A DIR
+ * that is not empty and holds no plan.ini: DC_EEXIST. */
+int dc_sweep_prepare(const struct dc_plan *pl, const char *dir, int *resumed, char *err);
+
+/* The plan of the sweep in DIR (DIR/plan.ini). */
+int dc_sweep_load_plan(const char *dir, struct dc_plan *pl, char *err);
+
+struct dc_sweep_counts {
+	int total, done, noconv, failed, pending;
+	int running;              /* points being run now (dc_sweep_run) */
+};
+
+/* Builds DIR/sweep.csv from the points' point.json and summary.json
+ * (docs/sweep.md lists its columns) and counts the statuses.  The same
+ * points give the same file, whoever ran them (forked processes, SLURM
+ * tasks) and however often they were interrupted, but for the last
+ * column, wall_seconds. */
+int dc_sweep_collect(const struct dc_plan *pl, const char *dir,
+                     struct dc_sweep_counts *counts, char *err);
+
+struct dc_sweep_opts {
+	int jobs;                 /* points run at once (>= 1) */
+	int retry_failed;         /* run failed points again */
+	const volatile sig_atomic_t *stop;  /* nonzero: stop (the running points stop
+	                                       after their step, stay pending) */
+	/* After every change (a point started or ended; NULL: none). */
+	void (*progress)(void *ctx, const struct dc_sweep_counts *c);
+	/* When point k has ended (NULL: none). */
+	void (*point_end)(void *ctx, int k, const struct dc_point_result *res);
+	void *ctx;
+};
+
+/* Runs every point of the prepared sweep in DIR that has not ended, each
+ * in a forked child process (dc_sweep_run_point), at most o->jobs at once;
+ * a point that fails is recorded and the others go on.  Rewrites
+ * DIR/sweep.csv whenever a point ends and at the end.  The children are
+ * sent SIGTERM if this process dies (Linux) or *stop is set, and finish
+ * their step.  Returns DC_OK when every point has ended (look at *c for
+ * failures), DC_EINTR when stopped, or an error of the sweep itself (a
+ * fork, sweep.csv). */
+int dc_sweep_run(const struct dc_plan *pl, const char *dir, const struct dc_sweep_opts *o,
+                 struct dc_sweep_counts *c, char *err);
+
+/* ---- SLURM ------------------------------------------------------------------------
+ * DIR/slurm/sweep.sbatch: a job array with one task per point in todo
+ * (ntodo of them; all points if todo is NULL), at most max_parallel at
+ * once (0: no limit), each task running `DCONE --point $SLURM_ARRAY_TASK_ID
+ * DIR` (DCONE and DIR absolute), with the plan's [sbatch] options and then
+ * opts (nopt "KEY=VALUE" or "--KEY=VALUE" texts, later ones winning), the
+ * tasks' output in DIR/slurm/pNNNN.out.  script (len bytes) gets its path. */
+/* 1 if the sbatch option name (len bytes) is one dcone sweep sets itself
+ * (array, output, error, wait, parsable). */
+int dc_sbatch_reserved(const char *name, size_t len);
+
+int dc_sweep_write_sbatch(const struct dc_plan *pl, const char *dir, const char *dcone,
+                          const char *const *opts, int nopt, int max_parallel,
+                          const int *todo, int ntodo, char *script, size_t len, char *err);
+
+#endif /* DCONE_SWEEP_H */

@@ -1,0 +1,499 @@
+/* The files of a sweep directory: plan.ini, points.csv, pNNNN/point.json,
+ * sweep.csv and slurm/sweep.sbatch (dcone/sweep.h, docs/sweep.md). */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <cjson/cJSON.h>
+
+#include "dcone/io.h"
+#include "dcone/params.h"
+#include "dcone/sweep.h"
+
+static const char *const status_names[] = {
+	[DC_POINT_PENDING] = "pending",
+	[DC_POINT_DONE] = "done",
+	[DC_POINT_NOCONV] = "not-converged",
+	[DC_POINT_FAILED] = "failed",
+};
+
+const char *dc_point_status_name(int status)
+{
+	if (status < 0 || status > DC_POINT_FAILED)
+		return "unknown";
+	return status_names[status];
+}
+
+int dc_sweep_point_dir(char *buf, size_t len, const char *dir, int k, char *err)
+{
+	if (snprintf(buf, len, "%s/p%04d", dir, k) >= (int)len) {
+		snprintf(err, DC_ERRLEN, "sweep directory name too long: %.300s", dir);
+		return DC_EINVAL;
+	}
+	return DC_OK;
+}
+
+/* DIR/pNNNN/NAME */
+static int point_file(char *buf, size_t len, const char *dir, int k, const char *name,
+                      char *err)
+{
+	int rc = dc_sweep_point_dir(buf, len, dir, k, err);
+	size_t n = strlen(buf);
+	if (rc == DC_OK && snprintf(buf + n, len - n, "/%s", name) >= (int)(len - n)) {
+		snprintf(err, DC_ERRLEN, "sweep directory name too long: %.300s", dir);
+		rc = DC_EINVAL;
+	}
+	return rc;
+}
+
+/* ---- JSON files -------------------------------------------------------------- */
+
+static int write_text(FILE *f, const char *path, void *ctx, char *err)
+{
+	if (fputs(ctx, f) == EOF || fputc('\n', f) == EOF)
+		return dc_io_errno(err, "cannot write", path);
+	return DC_OK;
+}
+
+/* The whole of a JSON file, parsed (*j NULL and DC_EIO with errno ENOENT if
+ * it does not exist). */
+static int read_json(const char *path, cJSON **j, char *err)
+{
+	*j = NULL;
+	FILE *f = fopen(path, "rb");
+	if (!f)
+		return dc_io_errno(err, "cannot open", path);
+	char *buf = NULL;
+	size_t len = 0, cap = 0;
+	int rc = DC_OK;
+	for (;;) {
+		if (len + 4096 + 1 > cap) {
+			cap = 2 * cap + 8192;
+			char *b = realloc(buf, cap);
+			if (!b) {
+				snprintf(err, DC_ERRLEN, "out of memory reading %.300s", path);
+				rc = DC_ENOMEM;
+				break;
+			}
+			buf = b;
+		}
+		size_t got = fread(buf + len, 1, 4096, f);
+		len += got;
+		if (got < 4096)
+			break;
+	}
+	if (rc == DC_OK && ferror(f))
+		rc = dc_io_errno(err, "cannot read", path);
+	fclose(f);
+	if (rc == DC_OK) {
+		buf[len] = '\0';
+		*j = cJSON_Parse(buf);
+		if (!*j) {
+			snprintf(err, DC_ERRLEN, "%.300s is not valid JSON", path);
+			rc = DC_EIO;
+		}
+	}
+	free(buf);
+	return rc;
+}
+
+int dc_point_result_write(const char *dir, int k, const struct dc_point_result *res,
+                          char *err)
+{
+	char path[4200];
+	int rc = point_file(path, sizeof path, dir, k, "point.json", err);
+	if (rc != DC_OK)
+		return rc;
+	cJSON *o = cJSON_CreateObject();
+	int ok = o && cJSON_AddNumberToObject(o, "point", k) &&
+	         cJSON_AddStringToObject(o, "status", dc_point_status_name(res->status)) &&
+	         cJSON_AddStringToObject(o, "message", res->message);
+	char *text = ok ? cJSON_Print(o) : NULL;
+	cJSON_Delete(o);
+	if (!text) {
+		snprintf(err, DC_ERRLEN, "out of memory writing %.300s", path);
+		return DC_ENOMEM;
+	}
+	rc = dc_atomic_write(path, write_text, text, err);
+	cJSON_free(text);
+	return rc;
+}
+
+int dc_point_result_read(const char *dir, int k, struct dc_point_result *res, char *err)
+{
+	char path[4200];
+	cJSON *j;
+
+	memset(res, 0, sizeof *res);
+	int rc = point_file(path, sizeof path, dir, k, "point.json", err);
+	if (rc == DC_OK)
+		rc = read_json(path, &j, err);
+	if (rc != DC_OK)
+		return rc;
+	const cJSON *st = cJSON_GetObjectItemCaseSensitive(j, "status");
+	const cJSON *msg = cJSON_GetObjectItemCaseSensitive(j, "message");
+	int status = -1;
+	for (int s = 0; cJSON_IsString(st) && s <= DC_POINT_FAILED; s++)
+		if (strcmp(st->valuestring, status_names[s]) == 0)
+			status = s;
+	if (status < 0) {
+		snprintf(err, DC_ERRLEN, "%.300s has no valid \"status\"", path);
+		rc = DC_EIO;
+	} else {
+		res->status = status;
+		if (cJSON_IsString(msg))
+			snprintf(res->message, sizeof res->message, "%s", msg->valuestring);
+	}
+	cJSON_Delete(j);
+	return rc;
+}
+
+/* ---- plan.ini and points.csv ----------------------------------------------------- */
+
+static int write_bytes(FILE *f, const char *path, void *ctx, char *err)
+{
+	const struct dc_plan *pl = ctx;
+	if (fwrite(pl->text, 1, pl->len, f) != pl->len)
+		return dc_io_errno(err, "cannot write", path);
+	return DC_OK;
+}
+
+static int write_points(FILE *f, const char *path, void *ctx, char *err)
+{
+	const struct dc_plan *pl = ctx;
+	int ok = fputs("point,dir", f) != EOF;
+	for (int j = 0; ok && j < pl->nkey; j++)
+		ok = fprintf(f, ",%s", dc_params_info(pl->key[j].param)->key) > 0;
+	ok = ok && fputc('\n', f) != EOF;
+	for (int k = 0; ok && k < pl->npoints; k++) {
+		ok = fprintf(f, "%d,p%04d", k, k) > 0;
+		for (int j = 0; ok && j < pl->nkey; j++)
+			ok = fprintf(f, ",%s", pl->key[j].val[dc_plan_value_index(pl, k, j)]) > 0;
+		ok = ok && fputc('\n', f) != EOF;
+	}
+	return ok ? DC_OK : dc_io_errno(err, "cannot write", path);
+}
+
+int dc_sweep_load_plan(const char *dir, struct dc_plan *pl, char *err)
+{
+	char path[4200];
+	if (snprintf(path, sizeof path, "%s/plan.ini", dir) >= (int)sizeof path) {
+		snprintf(err, DC_ERRLEN, "sweep directory name too long: %.300s", dir);
+		return DC_EINVAL;
+	}
+	struct stat sb;
+	if (stat(path, &sb) != 0) {
+		int rc = dc_io_errno(err, "cannot read the sweep's plan", path);
+		if (errno == ENOENT)
+			snprintf(err, DC_ERRLEN, "%.300s is not a sweep directory: it has no plan.ini",
+			         dir);
+		return rc;
+	}
+	return dc_plan_load(pl, path, err);
+}
+
+int dc_sweep_prepare(const struct dc_plan *pl, const char *dir, int *resumed, char *err)
+{
+	char path[4200];
+	struct stat sb;
+
+	*resumed = 0;
+	if (snprintf(path, sizeof path, "%s/plan.ini", dir) >= (int)sizeof path) {
+		snprintf(err, DC_ERRLEN, "sweep directory name too long: %.300s", dir);
+		return DC_EINVAL;
+	}
+	if (stat(path, &sb) == 0) {
+		struct dc_plan old;
+		char msg[DC_ERRLEN];
+		int rc = dc_plan_load(&old, path, msg);
+		if (rc != DC_OK) {
+			snprintf(err, DC_ERRLEN, "cannot resume the sweep in %.200s: %.280s", dir, msg);
+			return DC_EINVAL;
+		}
+		rc = dc_plan_same(pl, &old, msg);
+		dc_plan_free(&old);
+		if (rc != DC_OK) {
+			snprintf(err, DC_ERRLEN, "the plan changed: %.400s; a sweep resumes only with "
+			         "the same points (use another directory)", msg);
+			return DC_EINVAL;
+		}
+		*resumed = 1;
+		return DC_OK;
+	}
+	if (stat(dir, &sb) == 0) {
+		if (!S_ISDIR(sb.st_mode)) {
+			snprintf(err, DC_ERRLEN, "cannot write the sweep into %.300s: it exists and is "
+			         "not a directory", dir);
+			return DC_EINVAL;
+		}
+		int has = dc_io_dir_has_entries(dir);
+		if (has < 0)
+			return dc_io_errno(err, "cannot read directory", dir);
+		if (has) {
+			snprintf(err, DC_ERRLEN, "%.300s is not empty and holds no sweep (no plan.ini)",
+			         dir);
+			return DC_EEXIST;
+		}
+	}
+	int rc = dc_io_mkdirs(dir, err);
+	if (rc == DC_OK)
+		rc = dc_atomic_write(path, write_bytes, (void *)pl, err);
+	if (rc == DC_OK) {
+		snprintf(path, sizeof path, "%s/points.csv", dir);
+		rc = dc_atomic_write(path, write_points, (void *)pl, err);
+	}
+	return rc;
+}
+
+/* ---- sweep.csv ---------------------------------------------------------------- */
+
+/* The summary.json keys that sweep.csv repeats, in its column order
+ * (wall_seconds, which differs from run to run, is the last column). */
+static const char *const summary_keys[] = {
+	"F_c", "eps_c", "F_c_step", "n_w", "eps_w", "w_step", "first_cone_step", "eps_first",
+	"drop_first", "N_max", "n_cones_end", "theta_c", "theta_c_first", "n_narrow_max",
+	"n_events", "steps", "converged_steps", "unstable_steps", "total_iterations",
+};
+enum { NSUMMARY = sizeof summary_keys / sizeof summary_keys[0] };
+
+/* The parameters in sweep.csv: the swept ones and the geometry, in the
+ * order of the parameter table. */
+static int param_column(const struct dc_plan *pl, int i)
+{
+	static const char *const always[] = { "R_p", "R_r", "R_c", "h", "E" };
+	for (size_t a = 0; a < sizeof always / sizeof always[0]; a++)
+		if (strcmp(dc_params_info(i)->key, always[a]) == 0)
+			return 1;
+	for (int j = 0; j < pl->nkey; j++)
+		if (pl->key[j].param == i)
+			return 1;
+	return 0;
+}
+
+/* A CSV field: quoted if it holds a comma, quote or newline. */
+static int put_field(FILE *f, const char *s)
+{
+	if (s[strcspn(s, ",\"\n\r")] == '\0')
+		return fputs(s, f) != EOF;
+	int ok = fputc('"', f) != EOF;
+	for (; ok && *s; s++)
+		ok = (*s == '"' ? fputs("\"\"", f) != EOF : fputc(*s, f) != EOF);
+	return ok && fputc('"', f) != EOF;
+}
+
+/* A summary value: %.17g, nan for null, 1/0 for booleans, "" if absent. */
+static void summary_value(const cJSON *sum, const char *key, char *buf, size_t len)
+{
+	const cJSON *v = sum ? cJSON_GetObjectItemCaseSensitive(sum, key) : NULL;
+	if (!sum || !v)
+		buf[0] = '\0';
+	else if (cJSON_IsNumber(v))
+		snprintf(buf, len, "%.17g", v->valuedouble);
+	else if (cJSON_IsBool(v))
+		snprintf(buf, len, "%d", cJSON_IsTrue(v) ? 1 : 0);
+	else
+		snprintf(buf, len, "nan");
+}
+
+struct collect_ctx {
+	const struct dc_plan *pl;
+	const char *dir;
+	struct dc_sweep_counts *c;
+};
+
+static int write_sweep(FILE *f, const char *path, void *vctx, char *err)
+{
+	struct collect_ctx *x = vctx;
+	const struct dc_plan *pl = x->pl;
+	char buf[DC_ERRLEN];
+	int ok = fputs("point,dir", f) != EOF;
+
+	for (int i = 0; ok && i < dc_params_count(); i++)
+		if (param_column(pl, i))
+			ok = fprintf(f, ",%s", dc_params_info(i)->key) > 0;
+	ok = ok && fputs(",status", f) != EOF;
+	for (int s = 0; ok && s < NSUMMARY; s++)
+		ok = fprintf(f, ",%s", summary_keys[s]) > 0;
+	ok = ok && fputs(",message,wall_seconds\n", f) != EOF;
+	memset(x->c, 0, sizeof *x->c);
+	x->c->total = pl->npoints;
+	for (int k = 0; ok && k < pl->npoints; k++) {
+		struct dc_params p;
+		struct dc_point_result res;
+		char msg[DC_ERRLEN], spath[4200];
+		int rc = dc_plan_point(pl, k, &p, NULL, err);
+		if (rc != DC_OK)
+			return rc;
+		struct dc_params pr = p;
+		if (dc_params_resolve(&pr, NULL, msg) == DC_OK)
+			p = pr;   /* the values the run used (auto ones filled) */
+		if (dc_point_result_read(x->dir, k, &res, msg) != DC_OK)
+			res.status = DC_POINT_PENDING;  /* none yet (or unreadable): pending */
+		x->c->done += res.status == DC_POINT_DONE;
+		x->c->noconv += res.status == DC_POINT_NOCONV;
+		x->c->failed += res.status == DC_POINT_FAILED;
+		x->c->pending += res.status == DC_POINT_PENDING;
+		cJSON *sum = NULL;
+		if (point_file(spath, sizeof spath, x->dir, k, "summary.json", err) != DC_OK)
+			return DC_EINVAL;
+		if (read_json(spath, &sum, msg) != DC_OK && errno != ENOENT) {
+			/* a summary being rewritten is whole (atomic); one that does not
+			 * parse is damaged: say so in the table */
+			if (res.message[0] == '\0')
+				snprintf(res.message, sizeof res.message, "%s", msg);
+		}
+		ok = fprintf(f, "%d,p%04d", k, k) > 0;
+		for (int i = 0; ok && i < dc_params_count(); i++)
+			if (param_column(pl, i)) {
+				dc_params_format_value(&p, i, buf, sizeof buf);
+				ok = fputc(',', f) != EOF && put_field(f, buf);
+			}
+		ok = ok && fprintf(f, ",%s", dc_point_status_name(res.status)) > 0;
+		for (int s = 0; ok && s < NSUMMARY; s++) {
+			summary_value(sum, summary_keys[s], buf, sizeof buf);
+			ok = fprintf(f, ",%s", buf) > 0;
+		}
+		summary_value(sum, "wall_seconds", buf, sizeof buf);
+		ok = ok && fputc(',', f) != EOF && put_field(f, res.message) &&
+		     fprintf(f, ",%s\n", buf) > 0;
+		cJSON_Delete(sum);
+	}
+	return ok ? DC_OK : dc_io_errno(err, "cannot write", path);
+}
+
+int dc_sweep_collect(const struct dc_plan *pl, const char *dir, struct dc_sweep_counts *c,
+                     char *err)
+{
+	char path[4200];
+	struct dc_sweep_counts local;
+	struct collect_ctx x = { pl, dir, c ? c : &local };
+	if (snprintf(path, sizeof path, "%s/sweep.csv", dir) >= (int)sizeof path) {
+		snprintf(err, DC_ERRLEN, "sweep directory name too long: %.300s", dir);
+		return DC_EINVAL;
+	}
+	return dc_atomic_write(path, write_sweep, &x, err);
+}
+
+/* ---- the SLURM batch script ------------------------------------------------------- */
+
+/* s in single quotes for the shell. */
+static int put_quoted(FILE *f, const char *s)
+{
+	int ok = fputc('\'', f) != EOF;
+	for (; ok && *s; s++)
+		ok = *s == '\'' ? fputs("'\\''", f) != EOF : fputc(*s, f) != EOF;
+	return ok && fputc('\'', f) != EOF;
+}
+
+struct sbatch_ctx {
+	const struct dc_plan *pl;
+	const char *dir, *dcone;
+	const char *const *opts;
+	int nopt, max_parallel;
+	const int *todo;
+	int ntodo;
+};
+
+/* The option name of "--KEY=VALUE", "KEY=VALUE" or "--KEY": its length. */
+static size_t opt_name(const char *o, const char **name)
+{
+	while (*o == '-')
+		o++;
+	*name = o;
+	return strcspn(o, "=");
+}
+
+static int write_sbatch(FILE *f, const char *path, void *vctx, char *err)
+{
+	const struct sbatch_ctx *x = vctx;
+	const struct dc_plan *pl = x->pl;
+	int ok = fputs("#!/bin/bash\n"
+	               "# Written by 'dcone sweep --slurm': one array task per point of the sweep\n"
+	               "# (docs/sweep.md).  Submit with sbatch; afterwards build DIR/sweep.csv with\n"
+	               "# 'dcone sweep --collect DIR'.\n"
+	               "#SBATCH --job-name=dcone-sweep\n"
+	               "#SBATCH --array=", f) != EOF;
+	/* the task ids, consecutive ones as ranges: 0-3,5,7-9 */
+	int n = x->todo ? x->ntodo : pl->npoints;
+	for (int i = 0; ok && i < n;) {
+		int a = x->todo ? x->todo[i] : i, j = i;
+		while (j + 1 < n && (x->todo ? x->todo[j + 1] : j + 1) == a + (j + 1 - i))
+			j++;
+		int b = x->todo ? x->todo[j] : j;
+		ok = (i > 0 ? fputc(',', f) != EOF : 1) &&
+		     (a == b ? fprintf(f, "%d", a) : fprintf(f, "%d-%d", a, b)) > 0;
+		i = j + 1;
+	}
+	if (ok && x->max_parallel > 0)
+		ok = fprintf(f, "%%%d", x->max_parallel) > 0;
+	ok = ok && fprintf(f, "\n#SBATCH --output=%s/slurm/p%%4a.out\n", x->dir) > 0;
+	/* the plan's options, then the command line's; a later one replaces
+	 * an earlier one of the same name */
+	for (int i = 0; ok && i < pl->nsbatch; i++) {
+		int replaced = 0;
+		for (int k = 0; k < x->nopt; k++) {
+			const char *nm;
+			size_t l = opt_name(x->opts[k], &nm);
+			replaced |= l == strlen(pl->sbatch[i].key) && strncmp(nm, pl->sbatch[i].key, l) == 0;
+		}
+		if (!replaced)
+			ok = fprintf(f, "#SBATCH --%s=%s\n", pl->sbatch[i].key, pl->sbatch[i].value) > 0;
+	}
+	for (int k = 0; ok && k < x->nopt; k++) {
+		const char *nm;
+		size_t l = opt_name(x->opts[k], &nm);
+		int later = 0;
+		for (int m = k + 1; m < x->nopt; m++) {
+			const char *nm2;
+			size_t l2 = opt_name(x->opts[m], &nm2);
+			later |= l2 == l && strncmp(nm, nm2, l) == 0;
+		}
+		if (!later)
+			ok = fprintf(f, "#SBATCH --%s\n", nm) > 0;
+	}
+	ok = ok && fputs("\n# one OpenMP thread per CPU the task was given\n"
+	                 "export OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"
+	                 "exec ", f) != EOF;
+	ok = ok && put_quoted(f, x->dcone) && fputs(" sweep --point \"$SLURM_ARRAY_TASK_ID\" ", f) != EOF &&
+	     put_quoted(f, x->dir) && fputc('\n', f) != EOF;
+	return ok ? DC_OK : dc_io_errno(err, "cannot write", path);
+}
+
+int dc_sweep_write_sbatch(const struct dc_plan *pl, const char *dir, const char *dcone,
+                          const char *const *opts, int nopt, int max_parallel,
+                          const int *todo, int ntodo, char *script, size_t len, char *err)
+{
+	struct sbatch_ctx x = { pl, dir, dcone, opts, nopt, max_parallel, todo, ntodo };
+	char sub[4200];
+
+	if ((todo && ntodo < 1) || (!todo && pl->npoints < 1)) {
+		snprintf(err, DC_ERRLEN, "no point to run");
+		return DC_EINVAL;
+	}
+	for (int k = 0; k < nopt; k++) {
+		const char *nm;
+		size_t l = opt_name(opts[k], &nm);
+		if (l == 0 || strchr(opts[k], '\n')) {
+			snprintf(err, DC_ERRLEN, "bad sbatch option '%.100s': expected --KEY=VALUE",
+			         opts[k]);
+			return DC_EINVAL;
+		}
+		if (dc_sbatch_reserved(nm, l)) {
+			snprintf(err, DC_ERRLEN, "sbatch option '%.100s' is set by dcone sweep itself",
+			         opts[k]);
+			return DC_EINVAL;
+		}
+	}
+	if (snprintf(sub, sizeof sub, "%s/slurm", dir) >= (int)sizeof sub ||
+	    snprintf(script, len, "%s/slurm/sweep.sbatch", dir) >= (int)len) {
+		snprintf(err, DC_ERRLEN, "sweep directory name too long: %.300s", dir);
+		return DC_EINVAL;
+	}
+	int rc = dc_io_mkdir(sub, err);
+	if (rc == DC_OK)
+		rc = dc_atomic_write(script, write_sbatch, &x, err);
+	return rc;
+}

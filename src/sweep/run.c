@@ -1,0 +1,338 @@
+/* Running the points of a sweep: one point in this process
+ * (dc_sweep_run_point, what a forked child and a SLURM task do), and the
+ * pool of forked children (dc_sweep_run).  dcone/sweep.h.
+ *
+ * Why fork and not exec of 'dcone run --resume': a child runs the
+ * library's dc_rundir directly, with the parameters the plan gives it, so
+ * the sweep needs no path to its own executable, no command line to build
+ * and parse again, and the child's outcome is a struct, not an exit status
+ * to decode.  The parent runs no OpenMP region, CHOLMOD or PLplot before it
+ * forks, so a child starts from a clean slate. */
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
+
+#include "dcone/io.h"
+#include "dcone/params.h"
+#include "dcone/rundir.h"
+#include "dcone/sweep.h"
+
+/* ---- one point --------------------------------------------------------------- */
+
+/* Takes DIR/pNNNN/point.lock (creating pdir), waiting while another process
+ * holds it.  *fd gets the descriptor (the lock goes with it). */
+static int lock_point(const char *pdir, const volatile sig_atomic_t *stop, int *fd,
+                      char *err)
+{
+	char path[4300];
+	int rc = dc_io_mkdirs(pdir, err);
+	if (rc != DC_OK)
+		return rc;
+	snprintf(path, sizeof path, "%s/point.lock", pdir);
+	*fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+	if (*fd < 0)
+		return dc_io_errno(err, "cannot open", path);
+	while (flock(*fd, LOCK_EX) != 0) {
+		if (errno != EINTR || (stop && *stop)) {
+			rc = errno == EINTR ? DC_EINTR : dc_io_errno(err, "cannot lock", path);
+			if (rc == DC_EINTR)
+				snprintf(err, DC_ERRLEN, "interrupted waiting for the lock %.300s", path);
+			close(*fd);
+			*fd = -1;
+			return rc;
+		}
+	}
+	return DC_OK;
+}
+
+/* Why a run with steps that did not converge is not done. */
+static void noconv_message(const struct dc_step *rows, int nrows, char *msg, size_t len)
+{
+	int bad = 0, first = -1;
+	for (int i = 0; i < nrows; i++)
+		if (!rows[i].converged) {
+			bad++;
+			if (first < 0)
+				first = i;
+		}
+	if (first >= 0)
+		snprintf(msg, len, "%d of %d steps did not converge (the first: step %d, eps %.6g)",
+		         bad, nrows, rows[first].step, rows[first].eps);
+}
+
+/* The run of point k in pdir: *res gets its outcome; DC_EINTR if stopped. */
+static int run_point_dir(const struct dc_plan *pl, const char *pdir, int k,
+                         const volatile sig_atomic_t *stop, struct dc_point_result *res)
+{
+	struct dc_params p;
+	struct dc_params_prov *prov = malloc(sizeof *prov);
+	struct dc_rundir *rd = NULL;
+	char ck[4300], command[4300], err[DC_ERRLEN];
+	struct stat sb;
+
+	res->status = DC_POINT_FAILED;
+	if (!prov) {
+		snprintf(res->message, sizeof res->message, "out of memory");
+		return DC_OK;
+	}
+	int rc = dc_plan_point(pl, k, &p, prov, err);
+	if (rc == DC_OK)
+		rc = dc_params_resolve(&p, prov, err);
+	snprintf(ck, sizeof ck, "%s/checkpoint.bin", pdir);
+	snprintf(command, sizeof command, "point %d of the sweep %.4000s", k, pl->path);
+	struct dc_rundir_opts ro = {
+		.dir = pdir,
+		.mode = stat(ck, &sb) == 0 ? DC_RUNDIR_RESUME : DC_RUNDIR_FORCE,
+		.command = command,
+		.stop = stop,
+	};
+	if (rc == DC_OK)
+		rc = dc_rundir_open(&rd, &ro, &p, prov, NULL, err);
+	free(prov);
+	if (rc == DC_OK && !dc_rundir_complete(rd))
+		rc = dc_rundir_run(rd, err);
+	if (rd) {
+		int nrows;
+		const struct dc_step *rows = dc_rundir_rows(rd, &nrows);
+		if (rc == DC_OK && dc_rundir_all_converged(rd)) {
+			res->status = DC_POINT_DONE;
+		} else if (rc == DC_OK) {
+			res->status = DC_POINT_NOCONV;
+			noconv_message(rows, nrows, res->message, sizeof res->message);
+		} else if (rc == DC_ENOCONV) {
+			res->status = DC_POINT_NOCONV;
+		} else if (rc == DC_EINTR) {
+			res->status = DC_POINT_PENDING;
+		}
+		dc_rundir_log(rd, "sweep point %d: %s%s%s", k, dc_point_status_name(res->status),
+		              rc != DC_OK ? ": " : "", rc != DC_OK ? err : "");
+		char cerr[DC_ERRLEN];
+		if (dc_rundir_close(rd, cerr) != DC_OK && rc == DC_OK) {
+			res->status = DC_POINT_FAILED;
+			memcpy(err, cerr, sizeof err);
+			rc = DC_EIO;
+		}
+	}
+	if (rc != DC_OK && res->message[0] == '\0')
+		snprintf(res->message, sizeof res->message, "%s", err);
+	return res->status == DC_POINT_PENDING ? DC_EINTR : DC_OK;
+}
+
+int dc_sweep_run_point(const struct dc_plan *pl, const char *dir, int k, int retry_failed,
+                       const volatile sig_atomic_t *stop, struct dc_point_result *res,
+                       char *err)
+{
+	char pdir[4200], path[4300], msg[DC_ERRLEN];
+	int fd = -1;
+
+	memset(res, 0, sizeof *res);
+	if (k < 0 || k >= pl->npoints) {
+		snprintf(err, DC_ERRLEN, "point %d is not in the sweep (points 0 to %d)", k,
+		         pl->npoints - 1);
+		return DC_EINVAL;
+	}
+	int rc = dc_sweep_point_dir(pdir, sizeof pdir, dir, k, err);
+	if (rc == DC_OK)
+		rc = lock_point(pdir, stop, &fd, err);
+	if (rc != DC_OK)
+		return rc;
+	/* under the lock the point's files are this process's alone */
+	if (dc_point_result_read(dir, k, res, msg) == DC_OK &&
+	    (res->status == DC_POINT_DONE || res->status == DC_POINT_NOCONV ||
+	     (res->status == DC_POINT_FAILED && !retry_failed))) {
+		close(fd);
+		return DC_OK;
+	}
+	memset(res, 0, sizeof *res);
+	snprintf(path, sizeof path, "%s/point.json", pdir);
+	if (remove(path) != 0 && errno != ENOENT) {
+		rc = dc_io_errno(err, "cannot remove", path);
+	} else {
+		rc = run_point_dir(pl, pdir, k, stop, res);
+		if (rc == DC_EINTR)
+			snprintf(err, DC_ERRLEN, "point %d interrupted", k);
+		else
+			rc = dc_point_result_write(dir, k, res, err);
+	}
+	close(fd);
+	return rc;
+}
+
+/* ---- the pool of children ------------------------------------------------------- */
+
+struct child {
+	pid_t pid;
+	int k;
+};
+
+/* Exit statuses of a child. */
+enum { CHILD_RECORDED = 0, CHILD_ERROR = 1, CHILD_INTERRUPTED = 3 };
+
+static void child_main(const struct dc_plan *pl, const char *dir, int k, int retry,
+                       const volatile sig_atomic_t *stop, pid_t parent)
+{
+	struct dc_point_result res;
+	char err[DC_ERRLEN];
+	/* a group of its own: a Ctrl-C at the terminal reaches the sweep only,
+	 * which passes it on once (a second signal would end the step at once) */
+	setpgid(0, 0);
+#ifdef __linux__
+	/* if the sweep dies, its points stop after their step, as on SIGTERM */
+	prctl(PR_SET_PDEATHSIG, SIGTERM);
+	if (getppid() != parent)
+		_exit(CHILD_INTERRUPTED);
+#else
+	(void)parent;
+#endif
+	int rc = dc_sweep_run_point(pl, dir, k, retry, stop, &res, err);
+	if (rc != DC_OK && rc != DC_EINTR)
+		fprintf(stderr, "dcone sweep: point %d: %s\n", k, err);
+	fflush(stderr);
+	_exit(rc == DC_OK ? CHILD_RECORDED : rc == DC_EINTR ? CHILD_INTERRUPTED : CHILD_ERROR);
+}
+
+/* A child that ended without recording its point (killed, crashed, or
+ * failed to write point.json): the point fails, with the reason. */
+static void record_lost(const char *dir, int k, int wstatus)
+{
+	struct dc_point_result res = { DC_POINT_FAILED, "" };
+	char err[DC_ERRLEN];
+	if (WIFSIGNALED(wstatus))
+		snprintf(res.message, sizeof res.message, "the point's process was killed by "
+		         "signal %d (%s)", WTERMSIG(wstatus), strsignal(WTERMSIG(wstatus)));
+	else
+		snprintf(res.message, sizeof res.message, "the point's process exited with status %d "
+		         "without recording the point", WEXITSTATUS(wstatus));
+	dc_point_result_write(dir, k, &res, err);
+}
+
+int dc_sweep_run(const struct dc_plan *pl, const char *dir, const struct dc_sweep_opts *o,
+                 struct dc_sweep_counts *c, char *err)
+{
+	const int jobs = o->jobs > 0 ? o->jobs : 1;
+	struct child *ch = calloc((size_t)jobs, sizeof *ch);
+	int *todo = malloc((size_t)pl->npoints * sizeof *todo);
+	int ntodo = 0, next = 0, nrun = 0, rc = DC_OK, stopping = 0;
+	const pid_t self = getpid();
+
+	if (!ch || !todo) {
+		free(ch);
+		free(todo);
+		snprintf(err, DC_ERRLEN, "out of memory");
+		return DC_ENOMEM;
+	}
+	for (int k = 0; k < pl->npoints; k++) {
+		struct dc_point_result res;
+		char msg[DC_ERRLEN];
+		int ended = dc_point_result_read(dir, k, &res, msg) == DC_OK &&
+		            res.status != DC_POINT_PENDING &&
+		            !(res.status == DC_POINT_FAILED && o->retry_failed);
+		if (!ended)
+			todo[ntodo++] = k;
+	}
+	rc = dc_sweep_collect(pl, dir, c, err);
+	while (rc == DC_OK && (nrun > 0 || (next < ntodo && !stopping))) {
+		if (!stopping && o->stop && *o->stop) {
+			stopping = 1;
+			for (int i = 0; i < jobs; i++)
+				if (ch[i].pid > 0)
+					kill(ch[i].pid, SIGTERM);
+		}
+		/* start points while there is room */
+		while (!stopping && nrun < jobs && next < ntodo) {
+			int slot = 0;
+			while (ch[slot].pid > 0)
+				slot++;
+			fflush(stdout);
+			fflush(stderr);
+			pid_t pid = fork();
+			if (pid < 0) {
+				snprintf(err, DC_ERRLEN, "cannot fork a process for point %d: %s",
+				         todo[next], strerror(errno));
+				rc = DC_EIO;
+				break;
+			}
+			if (pid == 0)
+				child_main(pl, dir, todo[next], o->retry_failed, o->stop, self);
+			ch[slot].pid = pid;
+			ch[slot].k = todo[next++];
+			nrun++;
+			c->running = nrun;
+			if (o->progress)
+				o->progress(o->ctx, c);
+		}
+		if (nrun == 0)
+			break;
+		/* poll, so that *stop is seen within a tenth of a second even when
+		 * the signal came just before a blocking wait would have started */
+		int wstatus;
+		pid_t pid = waitpid(-1, &wstatus, WNOHANG);
+		if (pid == 0 || (pid < 0 && errno == EINTR)) {
+			struct timespec ts = { 0, 100000000 };
+			nanosleep(&ts, NULL);
+			continue;
+		}
+		if (pid < 0) {
+			snprintf(err, DC_ERRLEN, "cannot wait for the points' processes: %s",
+			         strerror(errno));
+			rc = DC_EIO;
+			break;
+		}
+		int slot = -1;
+		for (int i = 0; i < jobs; i++)
+			if (ch[i].pid == pid)
+				slot = i;
+		if (slot < 0)
+			continue;
+		int k = ch[slot].k;
+		ch[slot].pid = 0;
+		nrun--;
+		int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
+		if (code != CHILD_RECORDED && code != CHILD_INTERRUPTED &&
+		    !(stopping && WIFSIGNALED(wstatus) && WTERMSIG(wstatus) == SIGTERM))
+			record_lost(dir, k, wstatus);
+		rc = dc_sweep_collect(pl, dir, c, err);
+		c->running = nrun;
+		if (code != CHILD_INTERRUPTED && o->point_end) {
+			struct dc_point_result res;
+			char msg[DC_ERRLEN];
+			if (dc_point_result_read(dir, k, &res, msg) == DC_OK &&
+			    res.status != DC_POINT_PENDING)
+				o->point_end(o->ctx, k, &res);
+		}
+		if (o->progress)
+			o->progress(o->ctx, c);
+	}
+	/* an error of the sweep itself: stop the points still running */
+	if (nrun > 0) {
+		for (int i = 0; i < jobs; i++)
+			if (ch[i].pid > 0)
+				kill(ch[i].pid, SIGTERM);
+		for (int i = 0; i < jobs; i++)
+			if (ch[i].pid > 0)
+				while (waitpid(ch[i].pid, NULL, 0) < 0 && errno == EINTR)
+					;
+		char msg[DC_ERRLEN];
+		dc_sweep_collect(pl, dir, c, msg);
+	}
+	c->running = 0;
+	free(ch);
+	free(todo);
+	if (rc == DC_OK && stopping) {
+		snprintf(err, DC_ERRLEN, "interrupted");
+		rc = DC_EINTR;
+	}
+	return rc;
+}
