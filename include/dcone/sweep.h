@@ -77,6 +77,9 @@ struct dc_plan {
  * and value: "plan.ini line 7: h = 'log(0.05, 0.2)': log() takes 3
  * arguments (FIRST, LAST, N), got 2".  On error *pl holds nothing. */
 int dc_plan_load(struct dc_plan *pl, const char *path, char *err);
+/* The same, reading path but naming the plan name in its sources and
+ * messages (pl->path = name). */
+int dc_plan_load_as(struct dc_plan *pl, const char *path, const char *name, char *err);
 void dc_plan_free(struct dc_plan *pl);
 
 /* Index into key j's values at point k. */
@@ -141,7 +144,9 @@ int dc_sweep_run_point(const struct dc_plan *pl, const char *dir, int k, int ret
  * that is not empty and holds no plan.ini: DC_EEXIST. */
 int dc_sweep_prepare(const struct dc_plan *pl, const char *dir, int *resumed, char *err);
 
-/* The plan of the sweep in DIR (DIR/plan.ini). */
+/* The plan of the sweep in DIR (DIR/plan.ini); its path is then
+ * "plan.ini", so that the sources of the points' values (in their case.ini
+ * and messages) do not depend on where DIR is. */
 int dc_sweep_load_plan(const char *dir, struct dc_plan *pl, char *err);
 
 struct dc_sweep_counts {

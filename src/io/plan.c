@@ -422,10 +422,15 @@ void dc_plan_free(struct dc_plan *pl)
 
 int dc_plan_load(struct dc_plan *pl, const char *path, char *err)
 {
+	return dc_plan_load_as(pl, path, path, err);
+}
+
+int dc_plan_load_as(struct dc_plan *pl, const char *path, const char *name, char *err)
+{
 	struct plan_ctx *c = calloc(1, sizeof *c);
 
 	memset(pl, 0, sizeof *pl);
-	pl->path = dupstr(path);
+	pl->path = dupstr(name);
 	if (!c || !pl->path) {
 		free(c);
 		dc_plan_free(pl);
@@ -437,6 +442,12 @@ int dc_plan_load(struct dc_plan *pl, const char *path, char *err)
 	c->pl = pl;
 	c->cur_axis = -1;
 	int rc = dc_ini_parse(path, "plan", handler, c, &pl->text, &pl->len, err);
+	if (rc != DC_OK && strcmp(name, path) != 0) {
+		/* the reader's messages name the file it read */
+		char msg[DC_ERRLEN];
+		snprintf(msg, sizeof msg, "%s", err);
+		snprintf(err, DC_ERRLEN, "%.200s: %.300s", path, msg);
+	}
 	free(c);
 	if (rc == DC_OK) {
 		double n = 1;

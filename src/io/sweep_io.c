@@ -192,7 +192,9 @@ int dc_sweep_load_plan(const char *dir, struct dc_plan *pl, char *err)
 			         dir);
 		return rc;
 	}
-	return dc_plan_load(pl, path, err);
+	/* the sources of the points' values read "plan.ini line N" wherever
+	 * the sweep lives, so that two sweeps of one plan write the same files */
+	return dc_plan_load_as(pl, path, "plan.ini", err);
 }
 
 int dc_sweep_prepare(const struct dc_plan *pl, const char *dir, int *resumed, char *err)

@@ -5,12 +5,14 @@
 #   check DESCRIPTION COMMAND...  the command must succeed
 #   run ARGS...                   dcone run: stdout in $out, stderr in $err, status in $status
 #   physics FILE                  steps.csv without its last column (the wall time)
+# KEEP_TMP=1 keeps the scratch directory (for a look after a failure).
 : "${DCONE_BIN:?DCONE_BIN must name the dcone program}"
 case $DCONE_BIN in /*) ;; *) DCONE_BIN=$PWD/$DCONE_BIN ;; esac
 
 tmp=$(mktemp -d)
 pids=()
 cleanup() {
+	[ -n "${KEEP_TMP:-}" ] && { echo "kept $tmp" >&2; return; }
 	for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
 	rm -rf "$tmp"
 }
