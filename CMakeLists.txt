@@ -94,7 +94,8 @@ foreach(t ${DCONE_SH_TESTS})
   get_filename_component(name ${t} NAME_WE)
   add_test(NAME cli/${name} COMMAND bash ${t})
   dcone_test_labels(${t} cli labels)
-  set_tests_properties(cli/${name} PROPERTIES LABELS "${labels}"
+  # a shell test that cannot run here (a service that does not start) exits 77
+  set_tests_properties(cli/${name} PROPERTIES LABELS "${labels}" SKIP_RETURN_CODE 77
     ENVIRONMENT "DCONE_BIN=$<TARGET_FILE:dcone_cli>;DCONE_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endforeach()

@@ -20,6 +20,7 @@ PACKAGES=(
 	plplot-driver-cairo  # PLplot's cairo driver: writes the figures as PNG
 	lammps               # the authors' program: cross-check and benchmark reference
 	openmpi-bin          # mpirun, to run LAMMPS the way the authors did
+	slurm-wlm            # SLURM (slurmctld, slurmd, sbatch): the integration test of 'dcone sweep --slurm' runs a one-node cluster
 	libopenblas0-openmp  # optimized BLAS for CHOLMOD's supernodal factorization (the reference BLAS is ~10x slower); OpenMP build so it shares our thread pool
 )
 
