@@ -291,6 +291,20 @@ int dc_profile_circ_write(const char *path, int nphi, const double *phi,
 int dc_profile_radial_write(const char *path, int nr, const double *r, int nray,
                             const double *z, char *err);
 
+/* ---- CSV tables ----------------------------------------------------------
+ * A comma-separated table with a header line (sweep.csv): fields as text,
+ * RFC 4180 quoting ("a, b" and "" for a quote), \n or \r\n line ends.  Every
+ * line must have as many fields as the header. */
+struct dc_csv_table {
+	int ncol, nrow;
+	char **name;           /* ncol */
+	char **cell;           /* nrow * ncol, row-major: row r, column c at r * ncol + c */
+};
+int dc_csv_table_read(const char *path, struct dc_csv_table *t, char *err);
+void dc_csv_table_free(struct dc_csv_table *t);
+/* Index of the column name, or -1. */
+int dc_csv_table_column(const struct dc_csv_table *t, const char *name);
+
 /* ---- figures (src/io/plot.c, PLplot, PNG through the pngcairo device) ----
  * Each function writes one PNG atomically.  PLplot prints nothing and its
  * fatal errors come back as DC_EIO with the message, not as an exit. */
@@ -319,5 +333,20 @@ int dc_plot_top(const char *path, const struct dc_plot_state *st, int nstate,
                 double ring_R, const char *what, int diverging, char *err);
 int dc_plot_profiles(const char *path, const struct dc_plot_state *st, int nstate,
                      char *err);
+
+/* A log-log fit in the style of the paper's Figs. 5-6: the n points (x, y
+ * > 0), the fitted line y = e^intercept x^slope, the slope with its
+ * confidence interval in the legend, and (expected finite) the expected
+ * slope as a dashed line through the points' centre (in logs). */
+struct dc_plot_fit {
+	const char *title, *xlabel, *ylabel;
+	int n;
+	const double *x, *y;
+	double slope, intercept;      /* of ln y = intercept + slope ln x */
+	double slope_lo, slope_hi;    /* NAN: no interval (two points) */
+	double conf;                  /* e.g. 0.95 */
+	double expected;              /* NAN: none */
+};
+int dc_plot_fit(const char *path, const struct dc_plot_fit *f, char *err);
 
 #endif /* DCONE_IO_H */

@@ -24,6 +24,7 @@
 #include <stddef.h>
 
 #include "dcone/dcone.h"
+#include "dcone/fit.h"
 #include "dcone/params.h"
 
 /* ---- the plan ---------------------------------------------------------------
@@ -199,5 +200,31 @@ int dc_sbatch_reserved(const char *name, size_t len);
 int dc_sweep_write_sbatch(const struct dc_plan *pl, const char *dir, const char *dcone,
                           const char *const *opts, int nopt, int max_parallel,
                           const int *todo, int ntodo, char *script, size_t len, char *err);
+
+/* ---- fits ---------------------------------------------------------------------------
+ * dcone fit DIR: log-log fits (dcone/fit.h) of relations between the columns
+ * of DIR/sweep.csv, over the rows whose status is done and whose x and y
+ * are finite and > 0.  A relation is skipped, with the reason, when fewer
+ * than 3 such rows remain, when x takes one value, or when a column it
+ * holds fixed takes several. */
+struct dc_fit_result {
+	struct dc_relation rel;   /* what was fitted (its texts are the caller's) */
+	int ok;                   /* 1 fitted, 0 skipped */
+	char why[DC_ERRLEN];      /* skipped: why */
+	struct dc_fit fit;
+	int n, dropped;           /* rows fitted; done rows left out (x or y not > 0) */
+	int *point;               /* n: their point numbers */
+	double *x, *y;            /* n */
+	char figure[160];         /* the figure, relative to DIR ("" if none) */
+};
+
+/* Fits the nrel relations to DIR/sweep.csv (conf: e.g. 0.95), writes
+ * DIR/fits.json (docs/output.md) and, if figures, DIR/fits/NAME.png for
+ * every relation fitted.  *res (free with dc_fit_results_free) gets nrel
+ * results.  DC_EINVAL: an expression names no column of sweep.csv (err
+ * says which), DC_EIO: sweep.csv cannot be read or an output written. */
+int dc_sweep_fit(const char *dir, const struct dc_relation *rel, int nrel, double conf,
+                 int figures, struct dc_fit_result **res, char *err);
+void dc_fit_results_free(struct dc_fit_result *res, int n);
 
 #endif /* DCONE_SWEEP_H */

@@ -379,3 +379,89 @@ int dc_plot_profiles(const char *path, const struct dc_plot_state *st, int nstat
 	plcol0(1);
 	return fig_end(&f, err);
 }
+
+int dc_plot_fit(const char *path, const struct dc_plot_fit *f, char *err)
+{
+	struct fig fg;
+	if (f->n < 1) {
+		snprintf(err, DC_ERRLEN, "cannot draw %.300s: no point to show", path);
+		return DC_EINVAL;
+	}
+	PLFLT *lx = malloc((size_t)f->n * sizeof *lx), *ly = malloc((size_t)f->n * sizeof *ly);
+	if (!lx || !ly) {
+		free(lx);
+		free(ly);
+		snprintf(err, DC_ERRLEN, "out of memory drawing %.300s", path);
+		return DC_ENOMEM;
+	}
+	double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY, cx = 0, cy = 0;
+	for (int i = 0; i < f->n; i++) {
+		lx[i] = log10(f->x[i]);
+		ly[i] = log10(f->y[i]);
+		x0 = fmin(x0, lx[i]);
+		x1 = fmax(x1, lx[i]);
+		y0 = fmin(y0, ly[i]);
+		y1 = fmax(y1, ly[i]);
+		cx += lx[i] / f->n;
+		cy += ly[i] / f->n;
+	}
+	/* a margin of a tenth of a decade at least, so the points are inside */
+	double mx = fmax(0.08 * (x1 - x0), 0.1), my = fmax(0.08 * (y1 - y0), 0.1);
+	x0 -= mx;
+	x1 += mx;
+	y0 -= my;
+	y1 += 2.5 * my;   /* room for the legend */
+	int rc = fig_begin(&fg, path, err);
+	if (rc != DC_OK) {
+		free(lx);
+		free(ly);
+		return rc;
+	}
+	if (setjmp(pl_jump)) {
+		free(lx);
+		free(ly);
+		return fig_fail(&fg, err);
+	}
+	fig_init(900, 700);
+	plschr(0, 1.2);
+	plenv(x0, x1, y0, y1, 0, 30);   /* 30: logarithmic x and y axes */
+	pllab(f->xlabel, f->ylabel, f->title);
+	/* the fit: log10 y = log10(e) intercept + slope log10 x */
+	PLFLT fx[2] = { x0, x1 };
+	PLFLT fy[2] = { f->intercept / log(10.0) + f->slope * x0,
+	                f->intercept / log(10.0) + f->slope * x1 };
+	plcol0(2);
+	plwidth(2);
+	plline(2, fx, fy);
+	char text[2][160];
+	if (isfinite(f->slope_lo))
+		snprintf(text[0], sizeof text[0], "fit: slope %.3g \xc2\xb1 %.2g (%.0f %% CI), n = %d",
+		         f->slope, 0.5 * (f->slope_hi - f->slope_lo), 100 * f->conf, f->n);
+	else
+		snprintf(text[0], sizeof text[0], "fit: slope %.3g (no CI from 2 points)", f->slope);
+	if (isfinite(f->expected)) {
+		PLFLT ex[2] = { x0, x1 };
+		PLFLT ey[2] = { cy + f->expected * (x0 - cx), cy + f->expected * (x1 - cx) };
+		plcol0(15);
+		pllsty(2);
+		plwidth(1);
+		plline(2, ex, ey);
+		pllsty(1);
+		snprintf(text[1], sizeof text[1], "expected slope %g", f->expected);
+	}
+	plcol0(3);
+	plssym(0, 1.6);
+	plpoin(f->n, lx, ly, 17);
+	/* the legend, top left */
+	plcol0(2);
+	plschr(0, 1.0);
+	plmtex("t", -1.5, 0.03, 0.0, text[0]);
+	if (isfinite(f->expected)) {
+		plcol0(15);
+		plmtex("t", -3.0, 0.03, 0.0, text[1]);
+	}
+	plcol0(1);
+	free(lx);
+	free(ly);
+	return fig_end(&fg, err);
+}
