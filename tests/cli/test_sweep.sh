@@ -81,6 +81,21 @@ sweep --collect ref
 check "--collect exits 0 ($err)" [ "$status" -eq 0 ]
 check "--collect gives the same sweep.csv" cmp -s "$tmp/ref.csv" ref/sweep.csv
 
+# dcone fit on it: two done rows are too few for any relation, each says why
+status=0
+"$DCONE_BIN" fit ref >"$tmp/out" 2>"$tmp/err" || status=$?
+check "dcone fit exits 0 ($(cat "$tmp/err"))" [ "$status" -eq 0 ]
+check "every relation is skipped with its reason: $(cat "$tmp/out")" [ "$(grep -c ' skipped: .*needs 3$\| skipped: .* holds it fixed$' "$tmp/out")" -eq 6 ]
+check "fits.json is written" grep -q '"skipped":' ref/fits.json
+check "no figure without a fit" [ ! -e ref/fits ]
+status=0
+"$DCONE_BIN" fit ref --x 'R_q' --y F_c >"$tmp/out" 2>"$tmp/err" || status=$?
+check "dcone fit with an unknown column exits 2 (got $status)" [ "$status" -eq 2 ]
+check "and names it: $(cat "$tmp/err")" grep -q "unknown name 'R_q'" "$tmp/err"
+status=0
+"$DCONE_BIN" fit plan.ini.d >"$tmp/out" 2>"$tmp/err" || status=$?
+check "dcone fit without a sweep.csv exits 2 (got $status)" [ "$status" -eq 2 ]
+
 # run again: every point has ended, nothing runs
 before=$(stat -c %Y ref/p0000/steps.csv)
 sweep plan.ini -o ref -j 2 -q
