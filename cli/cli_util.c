@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
+#include <time.h>
 
 /* "dcone: " or "dcone CMD: ", then the message and a newline. */
 static void vreport(const char *cmd, const char *fmt, va_list ap)
@@ -125,4 +126,20 @@ int cli_getopt_error(const char *cmd, int c, char **argv,
 
 		return cli_unknown_option(cmd, opt);
 	}
+}
+
+double cli_now_seconds(void)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_MONOTONIC, &t);
+	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+void cli_fmt_clock(double s, char *buf, size_t len)
+{
+	long t = s > 0 && s < 1e9 ? (long)(s + 0.5) : 0;
+	if (t >= 3600)
+		snprintf(buf, len, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+	else
+		snprintf(buf, len, "%02ld:%02ld", t / 60, t % 60);
 }

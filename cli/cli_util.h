@@ -7,6 +7,8 @@
 #ifndef DCONE_CLI_UTIL_H
 #define DCONE_CLI_UTIL_H
 
+#include <stddef.h>
+
 struct option;
 
 /* Exit statuses of the program and of every command. */
@@ -46,5 +48,11 @@ int cli_unknown_option(const char *cmd, const char *opt);
  */
 int cli_getopt_error(const char *cmd, int c, char **argv,
                      const struct option *longopts);
+
+/* Seconds on the monotonic clock (for elapsed times). */
+double cli_now_seconds(void);
+
+/* s seconds as "mm:ss", or "h:mm:ss" from an hour on. */
+void cli_fmt_clock(double s, char *buf, size_t len);
 
 #endif /* DCONE_CLI_UTIL_H */

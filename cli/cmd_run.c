@@ -13,7 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "dcone/dcone.h"
@@ -79,7 +78,6 @@ struct run_opts {
 	int nassign;
 };
 
-
 /* What the callbacks of the run need: the progress line's state. */
 struct run_ui {
 	const char *dir;
@@ -87,23 +85,6 @@ struct run_ui {
 	int progress_shown;      /* 1: that line is on screen now */
 	double t_start;
 };
-
-static double now_seconds(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-/* "mm:ss", or "h:mm:ss" from an hour on. */
-static void fmt_clock(double s, char *buf, size_t len)
-{
-	long t = s > 0 && s < 1e9 ? (long)(s + 0.5) : 0;
-	if (t >= 3600)
-		snprintf(buf, len, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-	else
-		snprintf(buf, len, "%02ld:%02ld", t / 60, t % 60);
-}
 
 /* DIR as the user can paste it back into a shell. */
 static void shell_quote(const char *s, char *buf, size_t len)
@@ -145,14 +126,14 @@ static void on_progress(void *ctx, const struct dc_step *st, int first_step, int
 {
 	struct run_ui *u = ctx;
 	char el[32], eta[32];
-	double elapsed = now_seconds() - u->t_start;
+	double elapsed = cli_now_seconds() - u->t_start;
 	int done = st->step - first_step + 1;
 	int left = last - st->step;
 
 	if (!u->progress)
 		return;
-	fmt_clock(elapsed, el, sizeof el);
-	fmt_clock(done > 0 ? elapsed / done * left : 0, eta, sizeof eta);
+	cli_fmt_clock(elapsed, el, sizeof el);
+	cli_fmt_clock(done > 0 ? elapsed / done * left : 0, eta, sizeof eta);
 	fprintf(stderr, "\r\033[Kstep %d/%d  eps %.3f  F %.4g N  it %d  %s elapsed  ETA %s",
 	        st->step, last, st->eps, st->force + 0.0, st->iterations, el, eta);
 	fflush(stderr);
@@ -330,7 +311,7 @@ static void print_summary(const struct dc_rundir *rd, const struct run_ui *u)
 		conv += rows[i].converged != 0;
 		iters += rows[i].iterations;
 	}
-	fmt_clock(now_seconds() - u->t_start, wall, sizeof wall);
+	cli_fmt_clock(cli_now_seconds() - u->t_start, wall, sizeof wall);
 	const int nlast = dc_experiment_last_step(p), kh = dc_experiment_hold_step(p);
 	printf("steps        %d of %d done (0 to %d), %d converged\n", nrows, nlast + 1, nlast,
 	       conv);
@@ -387,7 +368,7 @@ int cmd_run(int argc, char **argv)
 	if (status != CLI_OK || done)
 		return status;
 	u.dir = o.dir;
-	u.t_start = now_seconds();
+	u.t_start = cli_now_seconds();
 	prov = malloc(sizeof *prov);
 	if (!prov)
 		return cli_error("run", "out of memory");

@@ -9,7 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "dcone/dcone.h"
@@ -93,22 +92,6 @@ struct sweep_opts {
 	const char **sbatch;
 	int nsbatch;
 };
-
-static double now_seconds(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
-static void fmt_clock(double s, char *buf, size_t len)
-{
-	long t = s > 0 && s < 1e9 ? (long)(s + 0.5) : 0;
-	if (t >= 3600)
-		snprintf(buf, len, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-	else
-		snprintf(buf, len, "%02ld:%02ld", t / 60, t % 60);
-}
 
 static int parse_int(const char *s, int lo, int *v)
 {
@@ -224,7 +207,7 @@ static void on_progress(void *ctx, const struct dc_sweep_counts *c)
 	char el[32];
 	if (u->quiet || !u->tty)
 		return;
-	fmt_clock(now_seconds() - u->t0, el, sizeof el);
+	cli_fmt_clock(cli_now_seconds() - u->t0, el, sizeof el);
 	int ended = c->done + c->noconv + c->failed;
 	fprintf(stderr, "\r\033[Ksweep: %d/%d points ended (%d failed, %d not converged), "
 	        "%d running  %s elapsed", ended, c->total, c->failed, c->noconv, c->running, el);
@@ -239,7 +222,7 @@ static void on_point_end(void *ctx, int k, const struct dc_point_result *res)
 	if (res->status == DC_POINT_DONE && (u->quiet || u->tty))
 		return;
 	progress_clear(u);
-	fmt_clock(now_seconds() - u->t0, el, sizeof el);
+	cli_fmt_clock(cli_now_seconds() - u->t0, el, sizeof el);
 	if (res->status == DC_POINT_DONE)
 		fprintf(stderr, "dcone sweep: point %d done (%s elapsed)\n", k, el);
 	else
@@ -428,7 +411,7 @@ int cmd_sweep(int argc, char **argv)
 		free(o.sbatch);
 		return status;
 	}
-	struct ui u = { isatty(STDERR_FILENO), o.quiet, 0, now_seconds() };
+	struct ui u = { isatty(STDERR_FILENO), o.quiet, 0, cli_now_seconds() };
 	struct dc_sweep_counts c;
 	struct sigaction old_int, old_term;
 	struct dc_sweep_opts so = { o.jobs, o.retry, &stop_signal, on_progress, on_point_end, &u };

@@ -11,6 +11,7 @@
 #include "dcone/fit.h"
 #include "dcone/io.h"
 #include "dcone/sweep.h"
+#include "io/json.h"
 
 /* The names an expression may use: the table's columns, then nu and
  * theta_dcone. */
@@ -126,15 +127,6 @@ static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, 
 
 /* ---- fits.json ---------------------------------------------------------------- */
 
-static int add_num(cJSON *o, const char *key, double v)
-{
-	char t[40];
-	if (!isfinite(v))
-		return cJSON_AddNullToObject(o, key) != NULL;
-	snprintf(t, sizeof t, "%.17g", v);
-	return cJSON_AddRawToObject(o, key, t) != NULL;
-}
-
 static int add_array(cJSON *o, const char *key, int n, const double *v, const int *iv)
 {
 	cJSON *a = cJSON_AddArrayToObject(o, key);
@@ -151,19 +143,12 @@ static int add_array(cJSON *o, const char *key, int n, const double *v, const in
 	return ok;
 }
 
-static int write_text(FILE *f, const char *path, void *ctx, char *err)
-{
-	if (fputs(ctx, f) == EOF || fputc('\n', f) == EOF)
-		return dc_io_errno(err, "cannot write", path);
-	return DC_OK;
-}
-
 static int write_json(const char *path, const char *source, int nrow, double conf,
                       const struct dc_fit_result *res, int n, char *err)
 {
 	cJSON *o = cJSON_CreateObject(), *arr = NULL;
 	int ok = o && cJSON_AddStringToObject(o, "source", source) &&
-	         cJSON_AddNumberToObject(o, "rows", nrow) && add_num(o, "confidence", conf) &&
+	         cJSON_AddNumberToObject(o, "rows", nrow) && dc_json_add_num(o, "confidence", conf) &&
 	         (arr = cJSON_AddArrayToObject(o, "fits"));
 	for (int k = 0; ok && k < n; k++) {
 		const struct dc_fit_result *r = &res[k];
@@ -172,7 +157,7 @@ static int write_json(const char *path, const char *source, int nrow, double con
 		     cJSON_AddStringToObject(j, "name", r->rel.name) &&
 		     cJSON_AddStringToObject(j, "description", r->rel.doc ? r->rel.doc : "") &&
 		     cJSON_AddStringToObject(j, "x", r->rel.x) && cJSON_AddStringToObject(j, "y", r->rel.y) &&
-		     add_num(j, "expected_slope", r->rel.expected) &&
+		     dc_json_add_num(j, "expected_slope", r->rel.expected) &&
 		     cJSON_AddStringToObject(j, "held", r->rel.held ? r->rel.held : "") &&
 		     cJSON_AddNumberToObject(j, "n", r->n) && cJSON_AddNumberToObject(j, "left_out", r->dropped);
 		if (ok && !r->ok) {
@@ -180,11 +165,11 @@ static int write_json(const char *path, const char *source, int nrow, double con
 			continue;
 		}
 		const struct dc_fit *f = &r->fit;
-		ok = ok && add_num(j, "slope", f->slope) && add_num(j, "slope_se", f->slope_se) &&
-		     add_num(j, "t", f->t) && add_num(j, "slope_lo", f->slope_lo) &&
-		     add_num(j, "slope_hi", f->slope_hi) && add_num(j, "intercept", f->intercept) &&
-		     add_num(j, "intercept_se", f->intercept_se) && add_num(j, "prefactor", f->prefactor) &&
-		     add_num(j, "r2", f->r2) &&
+		ok = ok && dc_json_add_num(j, "slope", f->slope) && dc_json_add_num(j, "slope_se", f->slope_se) &&
+		     dc_json_add_num(j, "t", f->t) && dc_json_add_num(j, "slope_lo", f->slope_lo) &&
+		     dc_json_add_num(j, "slope_hi", f->slope_hi) && dc_json_add_num(j, "intercept", f->intercept) &&
+		     dc_json_add_num(j, "intercept_se", f->intercept_se) && dc_json_add_num(j, "prefactor", f->prefactor) &&
+		     dc_json_add_num(j, "r2", f->r2) &&
 		     cJSON_AddBoolToObject(j, "expected_in_ci", isfinite(r->rel.expected) &&
 		                           r->rel.expected >= f->slope_lo && r->rel.expected <= f->slope_hi) &&
 		     add_array(j, "points", r->n, NULL, r->point) && add_array(j, "x_values", r->n, r->x, NULL) &&
@@ -192,15 +177,11 @@ static int write_json(const char *path, const char *source, int nrow, double con
 		     (r->figure[0] ? cJSON_AddStringToObject(j, "figure", r->figure) != NULL
 		                   : cJSON_AddNullToObject(j, "figure") != NULL);
 	}
-	char *text = ok ? cJSON_Print(o) : NULL;
-	cJSON_Delete(o);
-	if (!text) {
-		snprintf(err, DC_ERRLEN, "out of memory writing %.300s", path);
-		return DC_ENOMEM;
+	if (!ok) {
+		cJSON_Delete(o);
+		o = NULL;
 	}
-	int rc = dc_atomic_write(path, write_text, text, err);
-	cJSON_free(text);
-	return rc;
+	return dc_json_write(path, o, err);
 }
 
 void dc_fit_results_free(struct dc_fit_result *res, int n)

@@ -10,6 +10,7 @@
 #include <cjson/cJSON.h>
 
 #include "dcone/io.h"
+#include "io/json.h"
 
 /* ---- cones.csv ------------------------------------------------------------- */
 
@@ -159,28 +160,11 @@ void dc_run_verdict_from_rows(const struct dc_step *rows, int nrows,
 	v->all_converged = nrows > 0 && v->converged_steps == nrows;
 }
 
-/* A double as exact text (%.17g), or null when not finite. */
-static int add_num(cJSON *o, const char *key, double v)
-{
-	char t[40];
-	if (!isfinite(v))
-		return cJSON_AddNullToObject(o, key) != NULL;
-	snprintf(t, sizeof t, "%.17g", v);
-	return cJSON_AddRawToObject(o, key, t) != NULL;
-}
-
 static int add_int(cJSON *o, const char *key, long v, int known)
 {
 	if (!known)
 		return cJSON_AddNullToObject(o, key) != NULL;
 	return cJSON_AddNumberToObject(o, key, (double)v) != NULL;
-}
-
-static int write_text(FILE *f, const char *path, void *ctx, char *err)
-{
-	if (fputs(ctx, f) == EOF || fputc('\n', f) == EOF)
-		return dc_io_errno(err, "cannot write", path);
-	return DC_OK;
 }
 
 int dc_summary_json_write(const char *path, const struct dc_summary *s,
@@ -191,18 +175,18 @@ int dc_summary_json_write(const char *path, const struct dc_summary *s,
 	int ok = o != NULL;
 	int cone = s->first_step >= 0;
 	ok = ok && add_int(o, "n_w", s->n_w_onset, s->n_w_onset >= 0);
-	ok = ok && add_num(o, "eps_w", s->eps_w);
+	ok = ok && dc_json_add_num(o, "eps_w", s->eps_w);
 	ok = ok && add_int(o, "w_step", s->w_step, s->w_step >= 0);
-	ok = ok && add_num(o, "F_c", s->F_c);
-	ok = ok && add_num(o, "eps_c", s->eps_c);
+	ok = ok && dc_json_add_num(o, "F_c", s->F_c);
+	ok = ok && dc_json_add_num(o, "eps_c", s->eps_c);
 	ok = ok && add_int(o, "F_c_step", s->F_c_step, s->F_c_step >= 0);
 	ok = ok && add_int(o, "first_cone_step", s->first_step, cone);
-	ok = ok && add_num(o, "eps_first", s->eps_first);
-	ok = ok && add_num(o, "drop_first", s->drop_first);
+	ok = ok && dc_json_add_num(o, "eps_first", s->eps_first);
+	ok = ok && dc_json_add_num(o, "drop_first", s->drop_first);
 	ok = ok && add_int(o, "N_max", s->N_max, 1);
 	ok = ok && add_int(o, "n_cones_end", s->n_cones_end, 1);
-	ok = ok && add_num(o, "theta_c", s->theta_c);
-	ok = ok && add_num(o, "theta_c_first", s->theta_c_first);
+	ok = ok && dc_json_add_num(o, "theta_c", s->theta_c);
+	ok = ok && dc_json_add_num(o, "theta_c_first", s->theta_c_first);
 	ok = ok && add_int(o, "n_narrow_max", s->n_narrow_max, s->n_narrow_max >= 0);
 	ok = ok && add_int(o, "n_events", s->n_events, 1);
 	cJSON *arr = ok ? cJSON_AddArrayToObject(o, "events") : NULL;
@@ -212,14 +196,14 @@ int dc_summary_json_write(const char *path, const struct dc_summary *s,
 		cJSON *j = cJSON_CreateObject();
 		ok = j && cJSON_AddItemToArray(arr, j);
 		ok = ok && add_int(j, "step", e->step, 1);
-		ok = ok && add_num(j, "eps", e->eps);
-		ok = ok && add_num(j, "force_before", e->force_before);
-		ok = ok && add_num(j, "force_after", e->force_after);
+		ok = ok && dc_json_add_num(j, "eps", e->eps);
+		ok = ok && dc_json_add_num(j, "force_before", e->force_before);
+		ok = ok && dc_json_add_num(j, "force_after", e->force_after);
 		ok = ok && add_int(j, "n_before", e->n_before, 1);
 		ok = ok && add_int(j, "n_cones", e->n_after, 1);
 		ok = ok && add_int(j, "n_new", e->n_new, e->n_new >= 0);
-		ok = ok && add_num(j, "centre", e->centre);
-		ok = ok && add_num(j, "theta_c", e->theta_c);
+		ok = ok && dc_json_add_num(j, "centre", e->centre);
+		ok = ok && dc_json_add_num(j, "theta_c", e->theta_c);
 	}
 	if (v) {
 		ok = ok && add_int(o, "steps", v->steps, 1);
@@ -227,17 +211,13 @@ int dc_summary_json_write(const char *path, const struct dc_summary *s,
 		ok = ok && cJSON_AddBoolToObject(o, "all_converged", v->all_converged) != NULL;
 		ok = ok && add_int(o, "unstable_steps", v->unstable_steps, 1);
 		ok = ok && add_int(o, "total_iterations", v->total_iterations, 1);
-		ok = ok && add_num(o, "wall_seconds", v->wall_seconds);
+		ok = ok && dc_json_add_num(o, "wall_seconds", v->wall_seconds);
 	}
-	char *text = ok ? cJSON_Print(o) : NULL;
-	cJSON_Delete(o);
-	if (!text) {
-		snprintf(err, DC_ERRLEN, "out of memory writing %s", path);
-		return DC_ENOMEM;
+	if (!ok) {
+		cJSON_Delete(o);
+		o = NULL;
 	}
-	int rc = dc_atomic_write(path, write_text, text, err);
-	cJSON_free(text);
-	return rc;
+	return dc_json_write(path, o, err);
 }
 
 /* ---- profiles -------------------------------------------------------------- */

@@ -12,6 +12,7 @@
 #include "dcone/io.h"
 #include "dcone/params.h"
 #include "dcone/sweep.h"
+#include "io/json.h"
 
 static const char *const status_names[] = {
 	[DC_POINT_PENDING] = "pending",
@@ -50,13 +51,6 @@ static int point_file(char *buf, size_t len, const char *dir, int k, const char 
 }
 
 /* ---- JSON files -------------------------------------------------------------- */
-
-static int write_text(FILE *f, const char *path, void *ctx, char *err)
-{
-	if (fputs(ctx, f) == EOF || fputc('\n', f) == EOF)
-		return dc_io_errno(err, "cannot write", path);
-	return DC_OK;
-}
 
 /* The whole of a JSON file, parsed (*j NULL and DC_EIO with errno ENOENT if
  * it does not exist). */
@@ -111,15 +105,11 @@ int dc_point_result_write(const char *dir, int k, const struct dc_point_result *
 	int ok = o && cJSON_AddNumberToObject(o, "point", k) &&
 	         cJSON_AddStringToObject(o, "status", dc_point_status_name(res->status)) &&
 	         cJSON_AddStringToObject(o, "message", res->message);
-	char *text = ok ? cJSON_Print(o) : NULL;
-	cJSON_Delete(o);
-	if (!text) {
-		snprintf(err, DC_ERRLEN, "out of memory writing %.300s", path);
-		return DC_ENOMEM;
+	if (!ok) {
+		cJSON_Delete(o);
+		o = NULL;
 	}
-	rc = dc_atomic_write(path, write_text, text, err);
-	cJSON_free(text);
-	return rc;
+	return dc_json_write(path, o, err);
 }
 
 int dc_point_result_read(const char *dir, int k, struct dc_point_result *res, char *err)
