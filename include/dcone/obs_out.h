@@ -21,12 +21,12 @@ struct dc_obs_out {
 };
 
 int dc_obs_out_init(struct dc_obs_out *o, const struct dc_sheet *s, const struct dc_ring *ring,
-             int cap, char *err);
+                    int cap, char *err);
 void dc_obs_out_free(struct dc_obs_out *o);
 
 /* Observes positions x of a step and appends them to the series. */
 int dc_obs_out_step(struct dc_obs_out *o, int step, double eps, double force, const double *x,
-             char *err);
+                    char *err);
 
 /* The steps.csv extra columns of the series (col: DC_OBS_NCOL entries). */
 void dc_obs_out_columns(const struct dc_obs_out *o, struct dc_column *col);
@@ -36,12 +36,12 @@ void dc_obs_out_fields(struct dc_obs_out *o, const double *x);
 
 /* DIR/profiles/circ_step_NNNNNN.csv and radial_step_NNNNNN.csv of x. */
 int dc_obs_out_write_profiles(struct dc_obs_out *o, const char *dir, int step, const double *x,
-                       char *err);
+                              char *err);
 
 /* DIR/cones.csv, DIR/events.csv, DIR/summary.json (rows: the verdict, NULL
  * for none).  *sum (may be NULL) gets the summary. */
 int dc_obs_out_write_tables(struct dc_obs_out *o, const char *dir, const struct dc_step *rows,
-                     int nrows, struct dc_summary *sum, char *err);
+                            int nrows, struct dc_summary *sum, char *err);
 
 /* Positions of a step for the figures: DC_OK, or an error. */
 typedef int (*dc_obs_out_positions_fn)(void *ctx, int step, double *x, char *err);
@@ -50,14 +50,14 @@ typedef int (*dc_obs_out_positions_fn)(void *ctx, int step, double *x, char *err
  * profiles.png.  rows: every step (eps, force, energies); avail: the steps
  * whose positions get() can return, ascending. */
 int dc_obs_out_write_figures(struct dc_obs_out *o, const char *dir, const struct dc_step *rows,
-                      int nrows, const int *avail, int navail, dc_obs_out_positions_fn get,
-                      void *ctx, char *err);
+                             int nrows, const int *avail, int navail,
+                             dc_obs_out_positions_fn get, void *ctx, char *err);
 
 /* The observables' columns (dc_obs_column_name) among the extra columns ex
  * of a steps.csv of nrows rows: v[c] gets column c (nrows values).
  * Returns -1 if ex has them all, else the first c it lacks. */
 int dc_obs_out_find_columns(const struct dc_steps_extra *ex, int nrows,
-                     const double *v[DC_OBS_NCOL]);
+                            const double *v[DC_OBS_NCOL]);
 
 /* The observables of row k from the columns dc_obs_out_find_columns() found
  * (n_arcs 0: the arcs are in cones.csv). */
@@ -66,7 +66,7 @@ struct dc_step_obs dc_obs_out_row(const double *const v[DC_OBS_NCOL], int k);
 /* Reads DIR/steps.csv (with the observables' columns) and DIR/cones.csv
  * back into o->ser; *rows (malloc'd) gets the rows. */
 int dc_obs_out_load(struct dc_obs_out *o, const char *dir, struct dc_step **rows, int *nrows,
-             char *err);
+                    char *err);
 
 /* mkdir DIR/sub. */
 int dc_obs_out_mkdir(const char *dir, const char *sub, char *err);

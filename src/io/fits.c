@@ -70,7 +70,9 @@ static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, 
 	int held_col[16], nheld = 0;
 	char held[256];
 	snprintf(held, sizeof held, "%s", rel->held ? rel->held : "");
-	for (char *h = strtok(held, ","); h && nheld < 16; h = strtok(NULL, ","))
+	char *save = NULL;
+	for (char *h = strtok_r(held, ",", &save); h && nheld < 16;
+	     h = strtok_r(NULL, ",", &save))
 		held_col[nheld++] = dc_csv_table_column(t, h);
 	r->why[0] = '\0';
 	for (int i = 0; i < t->nrow; i++) {
@@ -165,11 +167,15 @@ static int write_json(const char *path, const char *source, int nrow, double con
 			continue;
 		}
 		const struct dc_fit *f = &r->fit;
-		ok = ok && dc_json_add_num(j, "slope", f->slope) && dc_json_add_num(j, "slope_se", f->slope_se) &&
-		     dc_json_add_num(j, "t", f->t) && dc_json_add_num(j, "slope_lo", f->slope_lo) &&
-		     dc_json_add_num(j, "slope_hi", f->slope_hi) && dc_json_add_num(j, "intercept", f->intercept) &&
-		     dc_json_add_num(j, "intercept_se", f->intercept_se) && dc_json_add_num(j, "prefactor", f->prefactor) &&
-		     dc_json_add_num(j, "r2", f->r2) &&
+		const struct { const char *key; double v; } num[] = {
+			{ "slope", f->slope }, { "slope_se", f->slope_se }, { "t", f->t },
+			{ "slope_lo", f->slope_lo }, { "slope_hi", f->slope_hi },
+			{ "intercept", f->intercept }, { "intercept_se", f->intercept_se },
+			{ "prefactor", f->prefactor }, { "r2", f->r2 },
+		};
+		for (size_t m = 0; ok && m < sizeof num / sizeof num[0]; m++)
+			ok = dc_json_add_num(j, num[m].key, num[m].v);
+		ok = ok &&
 		     cJSON_AddBoolToObject(j, "expected_in_ci", isfinite(r->rel.expected) &&
 		                           r->rel.expected >= f->slope_lo && r->rel.expected <= f->slope_hi) &&
 		     add_array(j, "points", r->n, NULL, r->point) && add_array(j, "x_values", r->n, r->x, NULL) &&

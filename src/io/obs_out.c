@@ -12,7 +12,7 @@
 enum { NRAY = 12 };
 
 int dc_obs_out_init(struct dc_obs_out *o, const struct dc_sheet *s, const struct dc_ring *ring,
-             int cap, char *err)
+                    int cap, char *err)
 {
 	memset(o, 0, sizeof *o);
 	o->sheet = s;
@@ -64,7 +64,7 @@ void dc_obs_out_free(struct dc_obs_out *o)
 }
 
 int dc_obs_out_step(struct dc_obs_out *o, int step, double eps, double force, const double *x,
-             char *err)
+                    char *err)
 {
 	struct dc_step_obs so;
 	int rc = dc_observe(&o->ob, x, &so, o->cone, err);
@@ -101,7 +101,7 @@ int dc_obs_out_mkdir(const char *dir, const char *sub, char *err)
 }
 
 int dc_obs_out_write_profiles(struct dc_obs_out *o, const char *dir, int step, const double *x,
-                       char *err)
+                              char *err)
 {
 	char path[4300];
 	const struct dc_sheet *s = o->sheet;
@@ -121,7 +121,7 @@ int dc_obs_out_write_profiles(struct dc_obs_out *o, const char *dir, int step, c
 }
 
 int dc_obs_out_write_tables(struct dc_obs_out *o, const char *dir, const struct dc_step *rows,
-                     int nrows, struct dc_summary *sum_out, char *err)
+                            int nrows, struct dc_summary *sum_out, char *err)
 {
 	char path[4300];
 	struct dc_event *ev = NULL;
@@ -202,8 +202,8 @@ static int pick_states(const struct dc_obs_out *o, const struct dc_summary *sum,
 }
 
 int dc_obs_out_write_figures(struct dc_obs_out *o, const char *dir, const struct dc_step *rows,
-                      int nrows, const int *avail, int navail, dc_obs_out_positions_fn get,
-                      void *ctx, char *err)
+                             int nrows, const int *avail, int navail,
+                             dc_obs_out_positions_fn get, void *ctx, char *err)
 {
 	char path[4300];
 	struct dc_event *ev = NULL;
@@ -299,7 +299,7 @@ out:
 }
 
 int dc_obs_out_find_columns(const struct dc_steps_extra *ex, int nrows,
-                     const double *v[DC_OBS_NCOL])
+                            const double *v[DC_OBS_NCOL])
 {
 	for (int c = 0; c < DC_OBS_NCOL; c++) {
 		int col = -1;
@@ -320,8 +320,8 @@ struct dc_step_obs dc_obs_out_row(const double *const v[DC_OBS_NCOL], int k)
 	return so;
 }
 
-int dc_obs_out_load(struct dc_obs_out *o, const char *dir, struct dc_step **rows_out, int *nrows_out,
-             char *err)
+int dc_obs_out_load(struct dc_obs_out *o, const char *dir, struct dc_step **rows_out,
+                    int *nrows_out, char *err)
 {
 	struct dc_step *rows = NULL;
 	struct dc_steps_extra ex = { 0 };

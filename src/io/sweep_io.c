@@ -449,7 +449,8 @@ static int write_sbatch(FILE *f, const char *path, void *vctx, char *err)
 	ok = ok && fputs("\n# one OpenMP thread per CPU the task was given\n"
 	                 "export OMP_NUM_THREADS=\"${SLURM_CPUS_PER_TASK:-1}\"\n"
 	                 "exec ", f) != EOF;
-	ok = ok && put_quoted(f, x->dcone) && fputs(" sweep --point \"$SLURM_ARRAY_TASK_ID\" ", f) != EOF &&
+	ok = ok && put_quoted(f, x->dcone) &&
+	     fputs(" sweep --point \"$SLURM_ARRAY_TASK_ID\" ", f) != EOF &&
 	     put_quoted(f, x->dir) && fputc('\n', f) != EOF;
 	return ok ? DC_OK : dc_io_errno(err, "cannot write", path);
 }

@@ -9,7 +9,6 @@
 # resumed, not rerun.  --collect rebuilds the same table.  Bad plans and a
 # changed plan exit 2 with one line naming file:line, key and value, and
 # write nothing.
-# ctest-labels: slow
 # Run by ctest with DCONE_BIN set; by hand:
 #   DCONE_BIN=build/dcone bash tests/cli/test_sweep.sh
 set -euo pipefail
