@@ -48,6 +48,12 @@ int dc_io_errno(char *err, const char *what, const char *path);
 /* Creates directory path (mode 0777 & ~umask); an existing directory is
  * fine.  Does not create parents. */
 int dc_io_mkdir(const char *path, char *err);
+/* The same with every missing parent (mkdir -p). */
+int dc_io_mkdirs(const char *path, char *err);
+
+/* 1 if directory dir has an entry other than . and .., 0 if not, -1 (errno
+ * set) if it cannot be read. */
+int dc_io_dir_has_entries(const char *dir);
 
 /* ---- named columns -------------------------------------------------------
  * An extra column of a table: steps.csv's further per-step quantities, or a
@@ -141,6 +147,9 @@ int dc_dump_fwrite(FILE *f, const char *name, long timestep, int n,
  * the names sort by step up to step 999999).  DC_EINVAL if it does not fit
  * in len bytes. */
 int dc_snapshot_path(char *buf, size_t len, const char *dir, int step, char *err);
+/* The positions x (3n) of step's snapshot in DIR; DC_EIO if the snapshot
+ * does not hold n particles. */
+int dc_snapshot_read(const char *dir, int step, int n, double *x, char *err);
 
 /* One frame read back from a LAMMPS text dump. */
 struct dc_dump_frame {
@@ -290,6 +299,20 @@ int dc_profile_circ_write(const char *path, int nphi, const double *phi,
 int dc_profile_radial_write(const char *path, int nr, const double *r, int nray,
                             const double *z, char *err);
 
+/* ---- CSV tables ----------------------------------------------------------
+ * A comma-separated table with a header line (sweep.csv): fields as text,
+ * RFC 4180 quoting ("a, b" and "" for a quote), \n or \r\n line ends.  Every
+ * line must have as many fields as the header. */
+struct dc_csv_table {
+	int ncol, nrow;
+	char **name;           /* ncol */
+	char **cell;           /* nrow * ncol, row-major: row r, column c at r * ncol + c */
+};
+int dc_csv_table_read(const char *path, struct dc_csv_table *t, char *err);
+void dc_csv_table_free(struct dc_csv_table *t);
+/* Index of the column name, or -1. */
+int dc_csv_table_column(const struct dc_csv_table *t, const char *name);
+
 /* ---- figures (src/io/plot.c, PLplot, PNG through the pngcairo device) ----
  * Each function writes one PNG atomically.  PLplot prints nothing and its
  * fatal errors come back as DC_EIO with the message, not as an exit. */
@@ -318,5 +341,20 @@ int dc_plot_top(const char *path, const struct dc_plot_state *st, int nstate,
                 double ring_R, const char *what, int diverging, char *err);
 int dc_plot_profiles(const char *path, const struct dc_plot_state *st, int nstate,
                      char *err);
+
+/* A log-log fit in the style of the paper's Figs. 5-6: the n points (x, y
+ * > 0), the fitted line y = e^intercept x^slope, the slope with its
+ * confidence interval in the legend, and (expected finite) the expected
+ * slope as a dashed line through the points' centre (in logs). */
+struct dc_plot_fit {
+	const char *title, *xlabel, *ylabel;
+	int n;
+	const double *x, *y;
+	double slope, intercept;      /* of ln y = intercept + slope ln x */
+	double slope_lo, slope_hi;    /* NAN: no interval (two points) */
+	double conf;                  /* e.g. 0.95 */
+	double expected;              /* NAN: none */
+};
+int dc_plot_fit(const char *path, const struct dc_plot_fit *f, char *err);
 
 #endif /* DCONE_IO_H */
