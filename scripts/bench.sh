@@ -5,7 +5,9 @@
 #
 #   1. force-evaluation throughput: bench_kernels (particle-evaluations/s,
 #      1 and 2 threads) beside the exported damped deck's atom-steps/s
-#      (bench_md_steps MD steps, 1 and 2 MPI ranks)
+#      (bench_md_steps MD steps, 1 and 2 MPI ranks); and the same damped
+#      dynamics in dcone (dcone run protocol=damped, one load step of about
+#      as many MD steps, 1 and 2 threads): MD steps/s, equal work
 #   2. time to solution over eps 0 -> eps_max at the default load step:
 #      dcone run, the LAMMPS damped pull (then a hold of the clamp) and
 #      LAMMPS FIRE per load step with a capped iteration count
@@ -21,6 +23,9 @@
 #   BENCH_FIRE_MAX_ITER  FIRE iterations per load step (default 5000, quick 1000)
 #   BENCH_HOLD_STEPS     MD steps of the hold (default 10 load steps' worth,
 #                        quick 2)
+#   BENCH_PULL_SPEED     the damped pull's clamp speed [mm/ms] (default 0.025:
+#                        at 0.05 mm/ms a hold still lowers the force by 2 %,
+#                        docs/validation.md; quick: dcone's auto pull_speed)
 #   BENCH_REPEATS        repeats of a short (< 30 s) run (default 3): medians
 #   BENCH_DCONE_2T=0     skip the 2-thread dcone time-to-solution row
 #   BENCH_KEEP=1         keep the temporary directory (its path is printed)
@@ -42,9 +47,12 @@ quick=${BENCH_QUICK:-0}
 if [ "$quick" = 1 ]; then
 	eps_max=0.02 steps=4 variant="QUICK (BENCH_QUICK=1): eps 0 -> 0.02, 4 load steps"
 	fire_cap=${BENCH_FIRE_MAX_ITER:-1000} hold_loads=${BENCH_HOLD_LOADS:-2}
+	pull_opt=()
+	[ -n "${BENCH_PULL_SPEED:-}" ] && pull_opt=(--pull-speed "$BENCH_PULL_SPEED")
 else
 	eps_max=0.2 steps=40 variant="FULL: eps 0 -> 0.2, 40 load steps of the default 200-step protocol"
 	fire_cap=${BENCH_FIRE_MAX_ITER:-5000} hold_loads=${BENCH_HOLD_LOADS:-10}
+	pull_opt=(--pull-speed "${BENCH_PULL_SPEED:-0.025}")
 fi
 md_bench=${BENCH_MD_STEPS:-2000}
 repeats=${BENCH_REPEATS:-3}
@@ -142,6 +150,24 @@ for np in 1 2; do
 	lbond[$np]=$(median "${b[@]}"); lmod[$np]=$(median "${m[@]}"); lcomm[$np]=$(median "${c[@]}")
 done
 
+echo
+echo "== 1c. dcone: damped dynamics of the same sheet (dcone run protocol=damped, one load step), $repeats repeats"
+declare -A mdrate
+for th in 1 2; do
+	rates=()
+	for r in $(seq "$repeats"); do
+		OMP_NUM_THREADS=$th "$dcone" run protocol=damped eps_max=0.005 steps=1 dump_every=0 -j "$th" -q \
+			-o "$tmp/dmd-$th-$r" >"$tmp/dmd-$th-$r.out" 2>&1 || die "dcone run protocol=damped failed: $(tail -1 "$tmp/dmd-$th-$r.out")"
+		# row 1: iterations = MD steps, seconds = its wall time
+		read -r nmd sec < <(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+			$c["step"] == 1 { print $c["iterations"], $c["seconds"] }' "$tmp/dmd-$th-$r/steps.csv")
+		rates+=("$(awk -v m="$nmd" -v t="$sec" -v n="$natoms" 'BEGIN { printf "%.4e", m * n / t }')")
+		printf '  %d thread%s  run %d  %d MD steps in %.2f s  %s atom-steps/s\n' "$th" \
+			"$([ "$th" = 1 ] && echo ' ' || echo s)" "$r" "$nmd" "$sec" "${rates[-1]}"
+	done
+	mdrate[$th]=$(median "${rates[@]}")
+done
+
 # ---- 2. time to solution --------------------------------------------------------
 # time_dcone THREADS [LIMIT]: dcone run over eps 0 -> eps_max; repeats if
 # < 30 s.  With LIMIT (s) a run is stopped (SIGTERM) after LIMIT seconds and
@@ -183,7 +209,7 @@ if [ "${BENCH_DCONE_2T:-1}" = 1 ]; then
 	time_dcone 2 "$lim2"
 fi
 
-"$dcone" export-lammps eps_max="$eps_max" steps="$steps" -o "$tmp/lmp" >"$tmp/export.txt" ||
+"$dcone" export-lammps eps_max="$eps_max" steps="$steps" "${pull_opt[@]}" -o "$tmp/lmp" >"$tmp/export.txt" ||
 	die "dcone export-lammps eps_max=$eps_max steps=$steps failed"
 sed 's/^/  export: /' "$tmp/export.txt"
 var() { awk -v k="$1" '$1 == "variable" && $2 == k { print $4; exit }' "$tmp/lmp/in.dcone"; }
@@ -258,6 +284,10 @@ if [ -n "${lrate[2]:-}" ]; then
 	row "1. per core, 2 threads / 2 ranks [particle-steps/s/core]" \
 		"$(awk -v a="$kern2" 'BEGIN { printf "%.4e", a / 2 }')" "$(awk -v a="${lrate[2]}" 'BEGIN { printf "%.4e", a / 2 }')" "$(ratio "$kern2" "${lrate[2]}")"
 fi
+row "1. damped MD, 1 thread / 1 rank [atom-steps/s]" "${mdrate[1]}" "${lrate[1]}" "$(ratio "${mdrate[1]}" "${lrate[1]}")"
+if [ -n "${lrate[2]:-}" ]; then
+	row "1. damped MD, 2 threads / 2 ranks [atom-steps/s]" "${mdrate[2]}" "${lrate[2]}" "$(ratio "${mdrate[2]}" "${lrate[2]}")"
+fi
 lbond1=$(awk -v r="${lrate[1]}" -v b="${lbond[1]}" 'BEGIN { if (b > 0) printf "%.4e", r * 100 / b; else print "-" }')
 row "1. LAMMPS Bond section only (bond+angle), 1 rank" "$kern1" "$lbond1" "$(ratio "$kern1" "$lbond1")"
 row "2. time to solution, dcone 1 thread vs LAMMPS damped [s]" "${dtime[1]}" "$ldamp" "$(ratio "${dtime[1]}" "$ldamp")"
@@ -281,7 +311,9 @@ echo "  of the loop): 1 rank Bond ${lbond[1]} Modify ${lmod[1]} Comm ${lcomm[1]}
 echo "  The 'Bond section only' row divides LAMMPS's rate by the Bond share, the work bench_kernels does."
 echo "- dcone time to solution: 'OMP_NUM_THREADS=N dcone run eps_max=$eps_max steps=$steps -j N' wall time (runs: ${dtime[1.n]} at 1 thread, median$([ -n "${dtime[2]:-}" ] && echo "; ${dtime[2.n]} at 2 threads"));"
 echo "  Newton + CHOLMOD, ftol 1e-8 N; converged steps (incl. step 0): ${dconv[1]} at 1 thread."
-echo "- LAMMPS damped: 1 rank, pull speed $pull_speed mm/ms (m/s), damping time 1 ms, dt $dt_md ms, $md_steps MD steps"
+echo "- dcone damped MD: velocity Verlet + viscous damping, the same sheet, contact and auto md_dt/md_damping as the deck;"
+echo "  row 1 of 'dcone run protocol=damped eps_max=0.005 steps=1' (MD steps / its wall time x atoms), median of $repeats."
+echo "- LAMMPS damped: 1 rank, pull speed $pull_speed mm/ms (m/s), damping gamma = dcone's md_damping, dt $dt_md ms, $md_steps MD steps"
 echo "  ($md_per per load step); time = lmp's wall time less the hold's loop (median of $ldamp_n; pull loop alone $(median "${dloop[@]}") s)."
 echo "  Hold: clamp stopped at eps = $eps_max for $hold_steps MD steps ($hold_ms ms, fix viscous on): F $f_pull N at the end of"
 echo "  the pull, $f_half N halfway, $f_hold N at the end: change $(awk -v a="$f_pull" -v b="$f_hold" 'BEGIN { printf "%+.2f %%", 100 * (b - a) / a }') over the hold,"
