@@ -74,14 +74,10 @@ run: build
 # The scripts find the program through DCONE_BIN and the build through
 # DCONE_BUILD_DIR.
 bench: build
-	@if [ -f scripts/bench.sh ]; then \
-	  DCONE_BIN=$(abspath $(BUILD))/dcone DCONE_BUILD_DIR=$(abspath $(BUILD)) bash scripts/bench.sh; \
-	else echo "make bench: scripts/bench.sh does not exist yet, nothing to run"; fi
+	DCONE_BIN=$(abspath $(BUILD))/dcone DCONE_BUILD_DIR=$(abspath $(BUILD)) bash scripts/bench.sh
 
 validate: build
-	@if [ -f scripts/validate.sh ]; then \
-	  DCONE_BIN=$(abspath $(BUILD))/dcone DCONE_BUILD_DIR=$(abspath $(BUILD)) bash scripts/validate.sh; \
-	else echo "make validate: scripts/validate.sh does not exist yet, nothing to run"; fi
+	DCONE_BIN=$(abspath $(BUILD))/dcone DCONE_BUILD_DIR=$(abspath $(BUILD)) bash scripts/validate.sh
 
 clean:
 	rm -rf $(BUILD) $(BUILD_ASAN)

@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# make validate: the long physics validations (docs/validation.md), each a
+# run of dcone itself whose observables are compared with the paper's and
+# with independent checks.  Prints every figure it compares; exits 1 if a
+# check with a stated bound fails.  Not part of make test: it takes about
+# 30-60 min on 2 cores (VALIDATE_QUICK=1: the default case only).
+#
+#   1. the default case (the paper's Fig. 3 geometry, dcone run's defaults):
+#      every step converged and stable at the end; n_w within one of the
+#      paper's 6; N_max = 4 (the paper's); the cones one at a time; and the
+#      independent Eq. 1 evaluation of every snapshot (test_eq1_snapshots
+#      with DCONE_EQ1_RUNDIR): energies and residual forces as steps.csv says
+#   2. F_c against the gap R_r - R_c at R_p = 63.5, h = 0.127 mm
+#      (examples/fc_vs_gap_bend.ini: Eq. 1 and 0.19245 x Eq. 1 bending):
+#      dcone sweep, then dcone fit --relation fc_gap on each bending
+#      constant's rows, beside the paper's slope -2.08 (reported, not a
+#      pass/fail check: docs/validation.md discusses the difference)
+#
+# Environment: DCONE_BIN, DCONE_BUILD_DIR (set by make validate);
+# VALIDATE_DIR (default runs/validate; reruns resume), VALIDATE_JOBS
+# (sweep points at once, default 2), VALIDATE_QUICK=1.
+set -euo pipefail
+
+die() { echo "validate.sh: $*" >&2; exit 1; }
+
+src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${DCONE_BUILD_DIR:-$src/build}
+dcone=${DCONE_BIN:-$build/dcone}
+[ -x "$dcone" ] || die "no dcone executable at $dcone (run make build, or set DCONE_BIN)"
+[ -x "$build/test_eq1_snapshots" ] || die "no $build/test_eq1_snapshots (run make build)"
+out=${VALIDATE_DIR:-$src/runs/validate}
+jobs=${VALIDATE_JOBS:-2}
+mkdir -p "$out"
+export OMP_NUM_THREADS=1
+
+failures=0
+check() { # WHAT OK(0/1) DETAIL
+	if [ "$2" = 1 ]; then echo "  ok    $1: $3"; else echo "  FAIL  $1: $3"; failures=$((failures + 1)); fi
+}
+jget() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); v=d
+for k in sys.argv[2].split('.'): v=v[k] if v is not None else None
+print('null' if v is None else v)" "$1" "$2"; }
+
+echo "== validate: dcone $("$dcone" version 2>/dev/null | head -1), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), into $out"
+
+# ---- 1. the default case ------------------------------------------------------
+echo
+echo "== 1. the default case: dcone run -o $out/default (resumed if interrupted)"
+t0=$(date +%s)
+if [ -f "$out/default/checkpoint.bin" ] && [ ! -f "$out/default/summary.json" ]; then
+	"$dcone" run --resume -o "$out/default" -q || true
+elif [ ! -f "$out/default/summary.json" ]; then
+	"$dcone" run -o "$out/default" --force -q || true
+fi
+echo "  wall $(($(date +%s) - t0)) s"
+s=$out/default/summary.json
+[ -f "$s" ] || die "$s was not written"
+conv=$(jget "$s" all_converged) unst=$(jget "$s" unstable_steps)
+nw=$(jget "$s" n_w) nmax=$(jget "$s" N_max) ev=$(jget "$s" n_events)
+check "every step converged" "$([ "$conv" = True ] && echo 1 || echo 0)" "all_converged = $conv, $(jget "$s" converged_steps) of $(jget "$s" steps) steps"
+check "every final Hessian positive definite" "$([ "$unst" = 0 ] && echo 1 || echo 0)" "unstable_steps = $unst"
+check "n_w within one of the paper's 6" "$(awk -v n="$nw" 'BEGIN { print (n >= 5 && n <= 7) ? 1 : 0 }')" "n_w = $nw at the onset of cones (eps_w $(jget "$s" eps_w))"
+check "N_max = 4 (the paper's)" "$([ "$nmax" = 4 ] && echo 1 || echo 0)" "N_max = $nmax, narrow sectors at most $(jget "$s" n_narrow_max), cones at the end $(jget "$s" n_cones_end)"
+one=$(awk -F, 'NR > 1 && $7 != 1 { bad = 1 } END { print bad ? 0 : 1 }' "$out/default/events.csv")
+check "cones one at a time" "$one" "$(awk -F, 'NR > 1 { printf "%s%d at eps %.3g", (NR > 2 ? ", " : ""), $6, $2 }' "$out/default/events.csv")"
+echo "  F_c = $(jget "$s" F_c) N at eps_c = $(jget "$s" eps_c); theta_c first $(jget "$s" theta_c_first) rad, at the end $(jget "$s" theta_c) rad"
+if DCONE_EQ1_RUNDIR=$out/default "$build/test_eq1_snapshots" >"$out/eq1.txt" 2>&1; then
+	check "independent Eq. 1 on every snapshot" 1 "$(grep -m2 -E 'relative|N' "$out/eq1.txt" | tr '\n' ' ' | cut -c1-240)"
+else
+	check "independent Eq. 1 on every snapshot" 0 "see $out/eq1.txt"
+fi
+
+if [ "${VALIDATE_QUICK:-0}" = 1 ]; then
+	echo
+	echo "== VALIDATE_QUICK=1: the sweeps are not run"
+	[ "$failures" = 0 ] || { echo "validate: $failures check(s) failed"; exit 1; }
+	echo "validate: every check passed"
+	exit 0
+fi
+
+# ---- 2. F_c against the gap ------------------------------------------------------
+echo
+echo "== 2. F_c against R_r - R_c (examples/fc_vs_gap_bend.ini, -j $jobs)"
+t0=$(date +%s)
+"$dcone" sweep "$src/examples/fc_vs_gap_bend.ini" -o "$out/fc_vs_gap_bend" -j "$jobs" -q || true
+echo "  wall $(($(date +%s) - t0)) s"
+sw=$out/fc_vs_gap_bend/sweep.csv
+[ -f "$sw" ] || die "$sw was not written"
+echo "  status: $(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next } { n[$c["status"]]++ } END { for (k in n) printf "%s %d  ", k, n[k] }' "$sw")"
+# one fit per bending constant: a sweep directory of its rows each
+for bf in 1 0.19245; do
+	d=$out/fc_vs_gap_bend-bend_factor=$bf
+	mkdir -p "$d"
+	awk -F, -v bf="$bf" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; print; next } $c["bend_factor"] == bf' "$sw" >"$d/sweep.csv"
+	"$dcone" fit "$d" --relation fc_gap >"$d/fit.txt" 2>&1 || true
+	echo "  bend_factor = $bf: $(grep -m1 -i 'slope\|skipped' "$d/fit.txt" || echo "no fit: $(tail -1 "$d/fit.txt")")"
+	awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+		{ printf "    R_r %-5s gap %-6.4g F_c %-10.4g eps_c %-6.4g n_w %-3s N_max %s\n", $c["R_r"], $c["R_r"] - $c["R_c"], $c["F_c"], $c["eps_c"], $c["n_w"], $c["N_max"] }' "$d/sweep.csv" 2>/dev/null || true
+done
+echo "  the paper's simulations: slope -2.08 (experiments -1.93)"
+
+echo
+[ "$failures" = 0 ] || { echo "validate: $failures check(s) failed"; exit 1; }
+echo "validate: every check passed"
