@@ -6,15 +6,17 @@
 # 30-60 min on 2 cores (VALIDATE_QUICK=1: the default case only).
 #
 #   1. the default case (the paper's Fig. 3 geometry, dcone run's defaults):
-#      every step converged and stable at the end; n_w within one of the
-#      paper's 6; N_max = 4 (the paper's); the cones one at a time; and the
-#      independent Eq. 1 evaluation of every snapshot (test_eq1_snapshots
-#      with DCONE_EQ1_RUNDIR): energies and residual forces as steps.csv says
+#      checks: every step converged and stable at the end; the independent
+#      Eq. 1 evaluation of every snapshot (test_eq1_snapshots with
+#      DCONE_EQ1_RUNDIR): energies and residual forces as steps.csv says;
+#      compared with the paper (reported, not failures): n_w within one of
+#      its 6, N_max = 4, the cones one at a time
 #   2. F_c against the gap R_r - R_c at R_p = 63.5, h = 0.127 mm
 #      (examples/fc_vs_gap_bend.ini: Eq. 1 and 0.19245 x Eq. 1 bending):
-#      dcone sweep, then dcone fit --relation fc_gap on each bending
-#      constant's rows, beside the paper's slope -2.08 (reported, not a
-#      pass/fail check: docs/validation.md discusses the difference)
+#      dcone sweep, then dcone fit --relation fc_gap --relation nw_ratio on
+#      each bending constant's rows, beside the paper's slopes (-2.08 for
+#      F_c; 1/2 the guide line of n_w): reported, not pass/fail checks,
+#      docs/validation.md discusses the differences
 #
 # Environment: DCONE_BIN, DCONE_BUILD_DIR (set by make validate);
 # VALIDATE_DIR (default runs/validate; reruns resume), VALIDATE_JOBS
@@ -31,17 +33,21 @@ dcone=${DCONE_BIN:-$build/dcone}
 out=${VALIDATE_DIR:-$src/runs/validate}
 jobs=${VALIDATE_JOBS:-2}
 mkdir -p "$out"
+ncores=$(nproc --all)
 export OMP_NUM_THREADS=1
 
 failures=0
-check() { # WHAT OK(0/1) DETAIL
+check() { # WHAT OK(0/1) DETAIL: a bound the physics or the numerics set
 	if [ "$2" = 1 ]; then echo "  ok    $1: $3"; else echo "  FAIL  $1: $3"; failures=$((failures + 1)); fi
+}
+compare() { # WHAT SAME(0/1) DETAIL: against the paper's number, reported (not a failure)
+	if [ "$2" = 1 ]; then echo "  same  $1: $3"; else echo "  DIFF  $1: $3"; fi
 }
 jget() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); v=d
 for k in sys.argv[2].split('.'): v=v[k] if v is not None else None
 print('null' if v is None else v)" "$1" "$2"; }
 
-echo "== validate: dcone $("$dcone" version 2>/dev/null | head -1), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg), into $out"
+echo "== validate: $("$dcone" version 2>/dev/null | head -1), $ncores cores, load $(cut -d' ' -f1-3 /proc/loadavg), into $out"
 
 # ---- 1. the default case ------------------------------------------------------
 echo
@@ -59,10 +65,10 @@ conv=$(jget "$s" all_converged) unst=$(jget "$s" unstable_steps)
 nw=$(jget "$s" n_w) nmax=$(jget "$s" N_max) ev=$(jget "$s" n_events)
 check "every step converged" "$([ "$conv" = True ] && echo 1 || echo 0)" "all_converged = $conv, $(jget "$s" converged_steps) of $(jget "$s" steps) steps"
 check "every final Hessian positive definite" "$([ "$unst" = 0 ] && echo 1 || echo 0)" "unstable_steps = $unst"
-check "n_w within one of the paper's 6" "$(awk -v n="$nw" 'BEGIN { print (n >= 5 && n <= 7) ? 1 : 0 }')" "n_w = $nw at the onset of cones (eps_w $(jget "$s" eps_w))"
-check "N_max = 4 (the paper's)" "$([ "$nmax" = 4 ] && echo 1 || echo 0)" "N_max = $nmax, narrow sectors at most $(jget "$s" n_narrow_max), cones at the end $(jget "$s" n_cones_end)"
+compare "n_w within one of the paper's 6" "$(awk -v n="$nw" 'BEGIN { print (n >= 5 && n <= 7) ? 1 : 0 }')" "n_w = $nw at the onset of cones (eps_w $(jget "$s" eps_w))"
+compare "N_max = 4 (the paper's)" "$([ "$nmax" = 4 ] && echo 1 || echo 0)" "N_max = $nmax, narrow sectors at most $(jget "$s" n_narrow_max), cones at the end $(jget "$s" n_cones_end) (docs/validation.md: 4- and 5-cone states coexist beyond eps 0.48)"
 one=$(awk -F, 'NR > 1 && $7 != 1 { bad = 1 } END { print bad ? 0 : 1 }' "$out/default/events.csv")
-check "cones one at a time" "$one" "$(awk -F, 'NR > 1 { printf "%s%d at eps %.3g", (NR > 2 ? ", " : ""), $6, $2 }' "$out/default/events.csv")"
+compare "cones one at a time (the paper's sequence)" "$one" "$(awk -F, 'NR > 1 { printf "%s%d at eps %.3g", (NR > 2 ? ", " : ""), $6, $2 }' "$out/default/events.csv")"
 echo "  F_c = $(jget "$s" F_c) N at eps_c = $(jget "$s" eps_c); theta_c first $(jget "$s" theta_c_first) rad, at the end $(jget "$s" theta_c) rad"
 if DCONE_EQ1_RUNDIR=$out/default "$build/test_eq1_snapshots" >"$out/eq1.txt" 2>&1; then
 	check "independent Eq. 1 on every snapshot" 1 "$(grep -m2 -E 'relative|N' "$out/eq1.txt" | tr '\n' ' ' | cut -c1-240)"
@@ -92,12 +98,14 @@ for bf in 1 0.19245; do
 	d=$out/fc_vs_gap_bend-bend_factor=$bf
 	mkdir -p "$d"
 	awk -F, -v bf="$bf" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; print; next } $c["bend_factor"] == bf' "$sw" >"$d/sweep.csv"
-	"$dcone" fit "$d" --relation fc_gap >"$d/fit.txt" 2>&1 || true
-	echo "  bend_factor = $bf: $(grep -m1 -i 'slope\|skipped' "$d/fit.txt" || echo "no fit: $(tail -1 "$d/fit.txt")")"
+	"$dcone" fit "$d" --relation fc_gap --relation nw_ratio >"$d/fit.txt" 2>&1 || true
+	echo "  bend_factor = $bf, dcone fit:"
+	sed 's/^/    /' "$d/fit.txt"
 	awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 		{ printf "    R_r %-5s gap %-6.4g F_c %-10.4g eps_c %-6.4g n_w %-3s N_max %s\n", $c["R_r"], $c["R_r"] - $c["R_c"], $c["F_c"], $c["eps_c"], $c["n_w"], $c["N_max"] }' "$d/sweep.csv" 2>/dev/null || true
 done
-echo "  the paper's simulations: slope -2.08 (experiments -1.93)"
+echo "  the paper: F_c against the gap, slope -2.08 in its simulations (-1.93 in experiments);"
+echo "  n_w against R_r/(R_p - R_r): its Fig. 5a's guide line has slope 1/2"
 
 echo
 [ "$failures" = 0 ] || { echo "validate: $failures check(s) failed"; exit 1; }

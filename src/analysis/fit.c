@@ -9,6 +9,10 @@
 const double dc_fit_nu = 1.0 / 3.0;
 const double dc_fit_theta_dcone = 1.21;
 
+/* Expected slopes: the paper's scalings (fc_gap -2, its simulations' fit
+ * -2.08; fc_h 3, fit 3.23; fc_collapse 1, fit 1.008), the guide line of its
+ * Fig. 5a for n_w (slope 1/2), and its trends theta_c/theta_dcone ~
+ * 1 - R_c/R_r and ~ 1 - R_r/R_p (Fig. 6), slope 1 on log-log axes. */
 static const struct dc_relation relations[] = {
 	{ "fc_gap", "R_r - R_c", "F_c", -2, "h,E,R_p",
 	  "critical force against the gap between clamp and ring: F_c ~ (R_r - R_c)^-2" },
@@ -16,11 +20,11 @@ static const struct dc_relation relations[] = {
 	  "critical force against the thickness: F_c ~ h^3" },
 	{ "fc_collapse", "h*(R_p - R_c)/(R_r - R_c)^2", "F_c*(1 - nu^2)/(E*h^2)", 1, "",
 	  "the collapse of F_c: slope 1 is what F_c ~ h^3 and F_c ~ (R_r - R_c)^-2 give" },
-	{ "nw_ratio", "R_r/(R_p - R_r)", "n_w", NAN, "",
+	{ "nw_ratio", "R_r/(R_p - R_r)", "n_w", 0.5, "h,E,R_p",
 	  "wrinkle number at the onset of cones against R_r/(R_p - R_r)" },
-	{ "thetac_rc", "1 - R_c/R_r", "theta_c/theta_dcone", NAN, "",
+	{ "thetac_rc", "1 - R_c/R_r", "theta_c/theta_dcone", 1, "",
 	  "cone half-angle over the d-cone's 1.21 rad against 1 - R_c/R_r" },
-	{ "thetac_rp", "1 - R_r/R_p", "theta_c/theta_dcone", NAN, "",
+	{ "thetac_rp", "1 - R_r/R_p", "theta_c/theta_dcone", 1, "",
 	  "cone half-angle over the d-cone's 1.21 rad against 1 - R_r/R_p" },
 };
 
