@@ -87,24 +87,29 @@ static void skip_blanks(struct parser *P)
 static struct node *parse_expr(struct parser *P);
 static struct node *parse_unary(struct parser *P);
 
+/* '(' expr ')', at the '(' */
+static struct node *parse_group(struct parser *P)
+{
+	P->p++;
+	struct node *n = parse_expr(P);
+	skip_blanks(P);
+	if (!P->failed && *P->p != ')')
+		fail(P, "expected ')'");
+	else
+		P->p++;
+	if (P->failed) {
+		node_free(n);
+		return NULL;
+	}
+	return n;
+}
+
 static struct node *parse_atom(struct parser *P)
 {
 	skip_blanks(P);
 	const char *s = P->p;
-	if (*s == '(') {
-		P->p++;
-		struct node *n = parse_expr(P);
-		skip_blanks(P);
-		if (!P->failed && *P->p != ')')
-			fail(P, "expected ')'");
-		else
-			P->p++;
-		if (P->failed) {
-			node_free(n);
-			return NULL;
-		}
-		return n;
-	}
+	if (*s == '(')
+		return parse_group(P);
 	if (isdigit((unsigned char)*s) || (*s == '.' && isdigit((unsigned char)s[1]))) {
 		char *end;
 		double v = strtod(s, &end);
@@ -130,17 +135,9 @@ static struct node *parse_atom(struct parser *P)
 		if (*P->p == '(') {
 			for (size_t f = 0; f < sizeof funcs / sizeof funcs[0]; f++)
 				if (strcmp(funcs[f].name, name) == 0) {
-					P->p++;
-					struct node *arg = parse_expr(P);
-					skip_blanks(P);
-					if (!P->failed && *P->p != ')')
-						fail(P, "expected ')'");
-					else
-						P->p++;
-					if (P->failed) {
-						node_free(arg);
+					struct node *arg = parse_group(P);
+					if (!arg)
 						return NULL;
-					}
 					struct node *n = node_new(P, N_FUNC, arg, NULL);
 					if (n)
 						n->func = (int)f;
