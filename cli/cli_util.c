@@ -5,7 +5,6 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 
 /* "dcone: " or "dcone CMD: ", then the message and a newline. */
 static void vreport(const char *cmd, const char *fmt, va_list ap)
@@ -126,13 +125,6 @@ int cli_getopt_error(const char *cmd, int c, char **argv,
 
 		return cli_unknown_option(cmd, opt);
 	}
-}
-
-double cli_now_seconds(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 void cli_fmt_clock(double s, char *buf, size_t len)

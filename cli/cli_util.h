@@ -49,8 +49,6 @@ int cli_unknown_option(const char *cmd, const char *opt);
 int cli_getopt_error(const char *cmd, int c, char **argv,
                      const struct option *longopts);
 
-/* Seconds on the monotonic clock (for elapsed times). */
-double cli_now_seconds(void);
 
 /* s seconds as "mm:ss", or "h:mm:ss" from an hour on. */
 void cli_fmt_clock(double s, char *buf, size_t len);

@@ -126,7 +126,7 @@ static void on_progress(void *ctx, const struct dc_step *st, int first_step, int
 {
 	struct run_ui *u = ctx;
 	char el[32], eta[32];
-	double elapsed = cli_now_seconds() - u->t_start;
+	double elapsed = dc_now_seconds() - u->t_start;
 	int done = st->step - first_step + 1;
 	int left = last - st->step;
 
@@ -311,7 +311,7 @@ static void print_summary(const struct dc_rundir *rd, const struct run_ui *u)
 		conv += rows[i].converged != 0;
 		iters += rows[i].iterations;
 	}
-	cli_fmt_clock(cli_now_seconds() - u->t_start, wall, sizeof wall);
+	cli_fmt_clock(dc_now_seconds() - u->t_start, wall, sizeof wall);
 	const int nlast = dc_experiment_last_step(p), kh = dc_experiment_hold_step(p);
 	printf("steps        %d of %d done (0 to %d), %d converged\n", nrows, nlast + 1, nlast,
 	       conv);
@@ -371,7 +371,7 @@ int cmd_run(int argc, char **argv)
 	if (status != CLI_OK || done)
 		return status;
 	u.dir = o.dir;
-	u.t_start = cli_now_seconds();
+	u.t_start = dc_now_seconds();
 	prov = malloc(sizeof *prov);
 	if (!prov)
 		return cli_error("run", "out of memory");

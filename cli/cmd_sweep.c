@@ -207,7 +207,7 @@ static void on_progress(void *ctx, const struct dc_sweep_counts *c)
 	char el[32];
 	if (u->quiet || !u->tty)
 		return;
-	cli_fmt_clock(cli_now_seconds() - u->t0, el, sizeof el);
+	cli_fmt_clock(dc_now_seconds() - u->t0, el, sizeof el);
 	int ended = c->done + c->noconv + c->failed;
 	fprintf(stderr, "\r\033[Ksweep: %d/%d points ended (%d failed, %d not converged), "
 	        "%d running  %s elapsed", ended, c->total, c->failed, c->noconv, c->running, el);
@@ -222,7 +222,7 @@ static void on_point_end(void *ctx, int k, const struct dc_point_result *res)
 	if (res->status == DC_POINT_DONE && (u->quiet || u->tty))
 		return;
 	progress_clear(u);
-	cli_fmt_clock(cli_now_seconds() - u->t0, el, sizeof el);
+	cli_fmt_clock(dc_now_seconds() - u->t0, el, sizeof el);
 	if (res->status == DC_POINT_DONE)
 		fprintf(stderr, "dcone sweep: point %d done (%s elapsed)\n", k, el);
 	else
@@ -411,7 +411,7 @@ int cmd_sweep(int argc, char **argv)
 		free(o.sbatch);
 		return status;
 	}
-	struct ui u = { isatty(STDERR_FILENO), o.quiet, 0, cli_now_seconds() };
+	struct ui u = { isatty(STDERR_FILENO), o.quiet, 0, dc_now_seconds() };
 	struct dc_sweep_counts c;
 	struct sigaction old_int, old_term;
 	struct dc_sweep_opts so = { o.jobs, o.retry, &stop_signal, on_progress, on_point_end, &u };

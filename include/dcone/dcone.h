@@ -30,5 +30,7 @@ enum { DC_ERRLEN = 512 };
 
 const char *dc_strerror(int status);
 const char *dc_version(void);
+/* A monotonic clock [s], for timing (CLOCK_MONOTONIC). */
+double dc_now_seconds(void);
 
 #endif /* DCONE_DCONE_H */

@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 
 #include "dcone/dcone.h"
 #include "dcone/experiment.h"
@@ -246,13 +245,6 @@ static void log_step(struct dc_rundir *r, const struct dc_step *st)
 		              st->factorizations_bisect,
 		              r->p.predictor == DC_PREDICTOR_GUARDED
 		              ? "; the next step starts from this equilibrium" : "");
-}
-
-static double now_seconds(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 /* Adds step st's solver times to the session's. */
@@ -617,17 +609,17 @@ static int run_steps(struct dc_rundir *r, char *err)
 		}
 		r->rows[r->nrows++] = st;
 		add_phase_times(&r->pt, &st);
-		double t0 = now_seconds();
+		double t0 = dc_now_seconds();
 		rc = dc_obs_out_step(&r->obs, st.step, st.eps, st.force, dc_experiment_positions(r->ex),
 		                     msg);
-		double t1 = now_seconds();
+		double t1 = dc_now_seconds();
 		r->pt.observe += t1 - t0;
 		if (rc != DC_OK) {
 			snprintf(err, DC_ERRLEN, "step %d: observables: %.400s", st.step, msg);
 			return rc;
 		}
 		rc = write_step(r, &st, msg);
-		r->pt.write += now_seconds() - t1;
+		r->pt.write += dc_now_seconds() - t1;
 		if (rc != DC_OK) {
 			snprintf(err, DC_ERRLEN, "step %d: %.450s", st.step, msg);
 			return rc;
@@ -670,9 +662,9 @@ int dc_rundir_run(struct dc_rundir *r, char *err)
 	rc = run_steps(r, err);
 	if (rc != DC_OK)
 		dc_log_printf(r->log, "%s", err);
-	double t0 = now_seconds();
+	double t0 = dc_now_seconds();
 	int frc = write_figures(r, ferr);
-	r->pt.figures = now_seconds() - t0;
+	r->pt.figures = dc_now_seconds() - t0;
 	char phases[512];
 	dc_rundir_phase_times(r, phases, sizeof phases);
 	dc_log_printf(r->log, "time by phase%s: %s", r->first_step > 0 ? " (this session)" : "",

@@ -9,7 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "dcone/experiment.h"
 
@@ -94,13 +93,6 @@ double dc_experiment_eps(const struct dc_params *p, int k)
 double dc_experiment_d(const struct dc_params *p, int k)
 {
 	return p->eps_max * (double)grid_row(p, k) / (double)p->steps * (p->R_r - p->R_c);
-}
-
-static double now_seconds(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
 /* Reference position of particle i in the ring frame, lifted by z. */
@@ -432,7 +424,7 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 		         dc_experiment_last_step(p));
 		return DC_EINVAL;
 	}
-	double t0 = now_seconds();
+	double t0 = dc_now_seconds();
 	if (p->protocol == DC_PROTOCOL_DAMPED) {
 		memset(st, 0, sizeof *st);
 		st->step = k;
@@ -442,7 +434,7 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 		if (rc != DC_OK)
 			return rc;
 		ex->next = k + 1;
-		st->seconds = now_seconds() - t0;
+		st->seconds = dc_now_seconds() - t0;
 		return DC_OK;
 	}
 	memset(st, 0, sizeof *st);
@@ -499,10 +491,10 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 		/* the branch of step k-1 was lost in (d_{k-1}, d] */
 		double dh = d;
 		if (ex->newton && st->converged) {
-			double tb = now_seconds();
+			double tb = dc_now_seconds();
 			int rc = bisect_unstable(ex, ex->d, d, &dh, &st->t_bisect,
 			                         &st->factorizations_bisect, err);
-			st->t_bisect_wall = now_seconds() - tb;
+			st->t_bisect_wall = dc_now_seconds() - tb;
 			if (rc != DC_OK)
 				return rc;
 		}
@@ -518,7 +510,7 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 	ex->d_prev = ex->d;
 	ex->d = d;
 	ex->next = k + 1;
-	st->seconds = now_seconds() - t0;
+	st->seconds = dc_now_seconds() - t0;
 	return DC_OK;
 }
 

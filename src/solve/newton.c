@@ -13,7 +13,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <cholmod.h>
 
@@ -134,20 +133,13 @@ void dc_newton_destroy(struct dc_newton *w)
 	free(w);
 }
 
-static double now_seconds(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* dc_model_eval, timed. */
 static int eval(struct dc_newton *w, const struct dc_model *m, const double *x, double *f,
                 struct dc_energy *e)
 {
-	double t0 = now_seconds();
+	double t0 = dc_now_seconds();
 	int rc = dc_model_eval(m, x, f, e);
-	w->t.eval += now_seconds() - t0;
+	w->t.eval += dc_now_seconds() - t0;
 	w->t.n_eval++;
 	return rc;
 }
@@ -155,9 +147,9 @@ static int eval(struct dc_newton *w, const struct dc_model *m, const double *x, 
 /* dc_model_hessian into w->H, timed. */
 static void hessian(struct dc_newton *w, const struct dc_model *m, const double *x)
 {
-	double t0 = now_seconds();
+	double t0 = dc_now_seconds();
 	dc_model_hessian(m, x, &w->H);
-	w->t.hessian += now_seconds() - t0;
+	w->t.hessian += dc_now_seconds() - t0;
 	w->t.n_hessian++;
 }
 
@@ -165,12 +157,12 @@ static void hessian(struct dc_newton *w, const struct dc_model *m, const double 
 static int factor(struct dc_newton *w, double lam)
 {
 	double beta[2] = { lam, 0.0 };
-	double t0 = now_seconds();
+	double t0 = dc_now_seconds();
 	memcpy(w->A->x, w->H.val, (size_t)w->H.nnz * sizeof(double));
 	int lv = dc_par_serial_begin(w->nthreads);
 	int ok = cholmod_factorize_p(w->A, beta, NULL, 0, w->L, &w->cm);
 	dc_par_serial_end(lv);
-	w->t.factor += now_seconds() - t0;
+	w->t.factor += dc_now_seconds() - t0;
 	w->have_factor = 0;
 	if (w->cm.status == CHOLMOD_NOT_POSDEF)
 		return 0;
@@ -222,13 +214,13 @@ static int factor_shifted(struct dc_newton *w, double *lam, int *nfact)
 /* b = (H + lam I)^-1 b, in place, with the current factor. */
 static int solve(struct dc_newton *w)
 {
-	double t0 = now_seconds();
+	double t0 = dc_now_seconds();
 	int lv = dc_par_serial_begin(w->nthreads);
 	int ok = cholmod_solve2(CHOLMOD_A, w->L, w->b, NULL, &w->X, NULL, &w->Y, &w->E, &w->cm);
 	dc_par_serial_end(lv);
 	if (ok)
 		memcpy(w->b->x, w->X->x, (size_t)w->H.ncol * sizeof(double));
-	w->t.solve += now_seconds() - t0;
+	w->t.solve += dc_now_seconds() - t0;
 	w->t.n_solve++;
 	return ok ? 0 : -1;
 }
