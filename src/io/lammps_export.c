@@ -120,11 +120,8 @@ int dc_lammps_derive(const struct dc_params *p, const struct dc_sheet *s,
 	dv->K_bond = s->bonds.k;
 	dv->r0 = q0;
 	dv->K_angle = s->trip.k;
-	/* contact stiffness d2E/ddelta2 at a penetration of h/10 */
-	const double pen = 0.1 * p->h;
-	const double kc = ring->law == DC_CONTACT_HERTZ ? 1.5 * ring->k * sqrt(pen) : ring->k;
-	dv->omega_max = sqrt((12.0 * 2.0 * dv->K_bond + 36.0 * dv->K_angle / (q0 * q0) + kc) /
-	                     dv->mass);
+	/* dcone's bound (dc_md_omega_max, for md_mass), for this deck's mass */
+	dv->omega_max = dc_md_omega_max(p) * sqrt(p->md_mass / dv->mass);
 	dv->span = p->R_r - p->R_c;
 	dv->d_max = p->eps_max * dv->span;
 	dv->dd = dv->d_max / p->steps;
