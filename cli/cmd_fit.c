@@ -18,23 +18,26 @@
 
 static const char usage[] =
 	"usage: dcone fit DIR [--relation NAME ...] [--x EXPR --y EXPR [--name NAME]\n"
-	"                 [--expect SLOPE]] [--conf C] [--no-figures]\n"
+	"                 [--expect SLOPE] [--per-point]] [--conf C] [--no-figures]\n"
 	"       dcone fit --list\n"
 	"\n"
 	"Fits y = C x^b by least squares on ln y against ln x over the rows of\n"
 	"DIR/sweep.csv whose status is done, with the confidence interval of b from\n"
 	"Student's t, for the paper's relations (--list shows them) or for x and y of\n"
 	"your own: expressions of sweep.csv's columns (+ - * / ^, parentheses, sqrt,\n"
-	"ln, log10, exp, abs, and the constants nu = 1/3, theta_dcone = 1.21).  Writes\n"
-	"DIR/fits.json and DIR/fits/NAME.png (docs/output.md).  Without --relation and\n"
-	"--x/--y, every built-in relation is tried; one the table cannot support is\n"
-	"skipped with the reason.\n"
+	"ln, log10, exp, abs, and the constants nu = 1/3, theta_dcone = 1.21).  A\n"
+	"per-point relation (thetac_eps, or --per-point) is fitted once for every done\n"
+	"point, over the rows of its steps.csv: an observable against the load within\n"
+	"each run.  Writes DIR/fits.json and DIR/fits/NAME.png (docs/output.md).\n"
+	"Without --relation and --x/--y, every built-in relation is tried; one the\n"
+	"table cannot support is skipped with the reason.\n"
 	"\n"
 	"      --relation NAME   fit this built-in relation (repeatable)\n"
 	"      --x EXPR          x of a relation of your own (with --y)\n"
 	"      --y EXPR          its y\n"
 	"      --name NAME       its name (default: custom)\n"
 	"      --expect SLOPE    the slope it should have (for the figure and fits.json)\n"
+	"      --per-point       fit it per point, to the columns of each point's steps.csv\n"
 	"      --conf C          confidence level, in (0, 1) (default 0.95)\n"
 	"      --no-figures      write fits.json only\n"
 	"      --list            list the built-in relations\n"
@@ -46,6 +49,8 @@ static int list_relations(void)
 	const struct dc_relation *r = dc_relations(&n);
 	for (int k = 0; k < n; k++) {
 		printf("%-12s y = %s\n%-12s x = %s\n", r[k].name, r[k].y, "", r[k].x);
+		if (r[k].per_point)
+			printf("%-12s per point, over the rows of its steps.csv\n", "");
 		if (isfinite(r[k].expected))
 			printf("%-12s expected slope %g", "", r[k].expected);
 		else
@@ -65,13 +70,15 @@ static int parse_double(const char *s, double *v)
 
 int cmd_fit(int argc, char **argv)
 {
-	enum { OPT_REL = 256, OPT_X, OPT_Y, OPT_NAME, OPT_EXPECT, OPT_CONF, OPT_NOFIG, OPT_LIST };
+	enum { OPT_REL = 256, OPT_X, OPT_Y, OPT_NAME, OPT_EXPECT, OPT_PER, OPT_CONF, OPT_NOFIG,
+	       OPT_LIST };
 	static const struct option opts[] = {
 		{ "relation", required_argument, NULL, OPT_REL },
 		{ "x", required_argument, NULL, OPT_X },
 		{ "y", required_argument, NULL, OPT_Y },
 		{ "name", required_argument, NULL, OPT_NAME },
 		{ "expect", required_argument, NULL, OPT_EXPECT },
+		{ "per-point", no_argument, NULL, OPT_PER },
 		{ "conf", required_argument, NULL, OPT_CONF },
 		{ "no-figures", no_argument, NULL, OPT_NOFIG },
 		{ "list", no_argument, NULL, OPT_LIST },
@@ -81,7 +88,7 @@ int cmd_fit(int argc, char **argv)
 	int nbuiltin;
 	const struct dc_relation *builtin = dc_relations(&nbuiltin);
 	struct dc_relation *rel = calloc((size_t)(argc + nbuiltin + 1), sizeof *rel);
-	struct dc_relation custom = { "custom", NULL, NULL, NAN, "", "your own relation" };
+	struct dc_relation custom = { "custom", NULL, NULL, NAN, "", "your own relation", 0 };
 	double conf = 0.95;
 	int nrel = 0, figures = 1, c, status = CLI_OK;
 
@@ -114,6 +121,7 @@ int cmd_fit(int argc, char **argv)
 				status = cli_usage_error("fit", "--conf needs a number in (0, 1), got '%s'",
 				                         optarg);
 			break;
+		case OPT_PER: custom.per_point = 1; break;
 		case OPT_NOFIG: figures = 0; break;
 		case OPT_LIST:
 			free(rel);
@@ -130,6 +138,9 @@ int cmd_fit(int argc, char **argv)
 		status = cli_usage_error("fit", "expected one sweep directory. See 'dcone fit -h'.");
 	if (status == CLI_OK && (!custom.x) != (!custom.y))
 		status = cli_usage_error("fit", "--x and --y go together");
+	if (status == CLI_OK && custom.per_point && !custom.x)
+		status = cli_usage_error("fit", "--per-point needs --x and --y (the built-in "
+		                         "relations say themselves whether they are per point)");
 	if (status == CLI_OK && custom.name[strspn(custom.name, "abcdefghijklmnopqrstuvwxyz"
 	                                           "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-")] != '\0')
 		status = cli_usage_error("fit", "--name '%s': letters, digits, '_' and '-' only",
@@ -155,17 +166,18 @@ int cmd_fit(int argc, char **argv)
 		                       "'dcone sweep --collect %s' builds the table)", table,
 		                       strerror(errno), dir, dir);
 	}
-	int rc = dc_sweep_fit(dir, rel, nrel, conf, figures, &res, err);
+	int nres = 0;
+	int rc = dc_sweep_fit(dir, rel, nrel, conf, figures, &res, &nres, err);
 	free(rel);
 	if (rc != DC_OK)
 		return rc == DC_EINVAL ? cli_usage_error("fit", "%s", err) : cli_error("fit", "%s", err);
-	for (int k = 0; k < nrel; k++) {
+	for (int k = 0; k < nres; k++) {
 		const struct dc_fit_result *r = &res[k];
 		if (!r->ok) {
-			printf("%-12s skipped: %s\n", r->rel.name, r->why);
+			printf("%-12s skipped: %s\n", r->name, r->why);
 			continue;
 		}
-		printf("%-12s slope %.4g, %.0f %% CI [%.4g, %.4g], n = %d", r->rel.name, r->fit.slope,
+		printf("%-12s slope %.4g, %.0f %% CI [%.4g, %.4g], n = %d", r->name, r->fit.slope,
 		       100 * conf, r->fit.slope_lo, r->fit.slope_hi, r->n);
 		if (isfinite(r->rel.expected))
 			printf(", expected %g (%s)", r->rel.expected,
@@ -174,6 +186,6 @@ int cmd_fit(int argc, char **argv)
 		printf("\n");
 	}
 	printf("wrote %s/fits.json%s\n", dir, figures ? " and the figures in fits/" : "");
-	dc_fit_results_free(res, nrel);
+	dc_fit_results_free(res, nres);
 	return CLI_OK;
 }

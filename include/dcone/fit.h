@@ -54,16 +54,20 @@ double dc_expr_eval(const struct dc_expr *e, const double *vars);
 void dc_expr_free(struct dc_expr *e);
 
 /* ---- the paper's relations --------------------------------------------------------
- * x and y are expressions of the columns of sweep.csv and of the constants
- * nu = 1/3 (the Poisson ratio of the triangular lattice) and theta_dcone =
- * 1.21 rad (the d-cone's half-angle).  held: columns that must take one
- * value over the rows fitted (comma separated, "" for none). */
+ * x and y are expressions of the columns of sweep.csv (per_point: of the
+ * point's steps.csv) and of the constants nu = 1/3 (the Poisson ratio of
+ * the triangular lattice) and theta_dcone = 1.21 rad (the d-cone's
+ * half-angle).  held: columns that must take one value over the rows fitted
+ * (comma separated, "" for none).  per_point = 0: one fit over the rows of
+ * sweep.csv; 1: one fit per done point, over the rows of its steps.csv (an
+ * observable against the load within each run). */
 struct dc_relation {
 	const char *name;
 	const char *x, *y;
 	double expected;          /* the slope the paper's scaling gives, NAN if none */
 	const char *held;
 	const char *doc;
+	int per_point;
 };
 /* The table; *n gets its length. */
 const struct dc_relation *dc_relations(int *n);

@@ -204,11 +204,16 @@ int dc_sweep_write_sbatch(const struct dc_plan *pl, const char *dir, const char 
 /* ---- fits ---------------------------------------------------------------------------
  * dcone fit DIR: log-log fits (dcone/fit.h) of relations between the columns
  * of DIR/sweep.csv, over the rows whose status is done and whose x and y
- * are finite and > 0.  A relation is skipped, with the reason, when fewer
- * than 3 such rows remain, when x takes one value, or when a column it
- * holds fixed takes several. */
+ * are finite and > 0; a per_point relation is fitted once for every done
+ * point, over the rows of DIR/<its dir>/steps.csv whose x and y are finite
+ * and > 0.  A fit is skipped, with the reason, when fewer than 3 such rows
+ * remain, when x takes one value, or when a column it holds fixed takes
+ * several. */
 struct dc_fit_result {
 	struct dc_relation rel;   /* what was fitted (its texts are the caller's) */
+	char name[96];            /* the fit's name: rel.name, or rel.name-pNNNN per point */
+	char table[128];          /* the rows' table: "sweep.csv" or "pNNNN/steps.csv" */
+	int of_point;             /* per point: the point's number; else -1 */
 	int ok;                   /* 1 fitted, 0 skipped */
 	char why[DC_ERRLEN];      /* skipped: why */
 	struct dc_fit fit;
@@ -220,11 +225,13 @@ struct dc_fit_result {
 
 /* Fits the nrel relations to DIR/sweep.csv (conf: e.g. 0.95), writes
  * DIR/fits.json (docs/output.md) and, if figures, DIR/fits/NAME.png for
- * every relation fitted.  *res (free with dc_fit_results_free) gets nrel
- * results.  DC_EINVAL: an expression names no column of sweep.csv (err
- * says which), DC_EIO: sweep.csv cannot be read or an output written. */
+ * every fit made (NAME the result's name).  *res (free with
+ * dc_fit_results_free) gets *nres results: one per relation, in order, a
+ * per_point relation giving one per done point instead.  DC_EINVAL: an
+ * expression names no column of its table (err says which), DC_EIO: a
+ * table cannot be read or an output written. */
 int dc_sweep_fit(const char *dir, const struct dc_relation *rel, int nrel, double conf,
-                 int figures, struct dc_fit_result **res, char *err);
+                 int figures, struct dc_fit_result **res, int *nres, char *err);
 void dc_fit_results_free(struct dc_fit_result *res, int n);
 
 #endif /* DCONE_SWEEP_H */

@@ -15,17 +15,20 @@ const double dc_fit_theta_dcone = 1.21;
  * 1 - R_c/R_r and ~ 1 - R_r/R_p (Fig. 6), slope 1 on log-log axes. */
 static const struct dc_relation relations[] = {
 	{ "fc_gap", "R_r - R_c", "F_c", -2, "h,E,R_p",
-	  "critical force against the gap between clamp and ring: F_c ~ (R_r - R_c)^-2" },
+	  "critical force against the gap between clamp and ring: F_c ~ (R_r - R_c)^-2", 0 },
 	{ "fc_h", "h", "F_c", 3, "R_p,R_r,R_c,E",
-	  "critical force against the thickness: F_c ~ h^3" },
+	  "critical force against the thickness: F_c ~ h^3", 0 },
 	{ "fc_collapse", "h*(R_p - R_c)/(R_r - R_c)^2", "F_c*(1 - nu^2)/(E*h^2)", 1, "",
-	  "the collapse of F_c: slope 1 is what F_c ~ h^3 and F_c ~ (R_r - R_c)^-2 give" },
+	  "the collapse of F_c: slope 1 is what F_c ~ h^3 and F_c ~ (R_r - R_c)^-2 give", 0 },
 	{ "nw_ratio", "R_r/(R_p - R_r)", "n_w", 0.5, "h,E,R_p",
-	  "wrinkle number at the onset of cones against R_r/(R_p - R_r)" },
+	  "wrinkle number at the onset of cones against R_r/(R_p - R_r)", 0 },
 	{ "thetac_rc", "1 - R_c/R_r", "theta_c/theta_dcone", 1, "",
-	  "cone half-angle over the d-cone's 1.21 rad against 1 - R_c/R_r" },
+	  "cone half-angle over the d-cone's 1.21 rad against 1 - R_c/R_r", 0 },
 	{ "thetac_rp", "1 - R_r/R_p", "theta_c/theta_dcone", 1, "",
-	  "cone half-angle over the d-cone's 1.21 rad against 1 - R_r/R_p" },
+	  "cone half-angle over the d-cone's 1.21 rad against 1 - R_r/R_p", 0 },
+	{ "thetac_eps", "eps", "theta_c", 0, "",
+	  "per point: the major cones' mean half-angle against eps over the steps with a cone "
+	  "(constant away from the d-cone limit)", 1 },
 };
 
 const struct dc_relation *dc_relations(int *n)

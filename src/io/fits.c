@@ -39,7 +39,8 @@ static double cell_value(const char *s)
 	return end != s && *end == '\0' ? v : NAN;
 }
 
-/* The rows of t whose status is done; x and y of each. */
+/* The rows of t (a sweep table: those whose status is done; a steps table:
+ * all); x and y of each. */
 static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, double conf,
                    struct dc_fit_result *r, char *err)
 {
@@ -50,7 +51,7 @@ static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, 
 	if (rc == DC_OK)
 		rc = dc_expr_parse(&ey, rel->y, lookup, &nm, msg);
 	if (rc != DC_OK) {
-		snprintf(err, DC_ERRLEN, "relation %.40s: %.400s", rel->name, msg);
+		snprintf(err, DC_ERRLEN, "relation %.40s (%.100s): %.300s", rel->name, r->table, msg);
 		dc_expr_free(ex);
 		return rc;
 	}
@@ -77,7 +78,7 @@ static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, 
 	r->why[0] = '\0';
 	for (int i = 0; i < t->nrow; i++) {
 		char *const *row = t->cell + (size_t)i * (size_t)t->ncol;
-		if (cs < 0 || strcmp(row[cs], "done") != 0)
+		if (!rel->per_point && (cs < 0 || strcmp(row[cs], "done") != 0))
 			continue;
 		for (int c = 0; c < t->ncol; c++)
 			vars[c] = cell_value(row[c]);
@@ -99,7 +100,9 @@ static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, 
 				         "over the rows; this relation holds it fixed", t->name[held_col[h]],
 				         held_value[h], v);
 		}
-		r->point[r->n] = cp >= 0 ? atoi(row[cp]) : i;
+		/* the point's number, or (per point) the row's step */
+		r->point[r->n] = rel->per_point ? (int)vars[dc_csv_table_column(t, "step")]
+		                 : cp >= 0 ? atoi(row[cp]) : i;
 		r->x[r->n] = x;
 		r->y[r->n] = y;
 		r->n++;
@@ -113,9 +116,9 @@ static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, 
 	if (r->why[0]) {
 		/* said above */
 	} else if (r->n < 3) {
-		snprintf(r->why, sizeof r->why, "%d done row(s) with x = %.60s > 0 and y = %.60s > 0 "
-		         "(%d left out): a fit with a confidence interval needs 3", r->n, rel->x,
-		         rel->y, r->dropped);
+		snprintf(r->why, sizeof r->why, "%d %srow(s) with x = %.60s > 0 and y = %.60s > 0 "
+		         "(%d left out): a fit with a confidence interval needs 3", r->n,
+		         rel->per_point ? "" : "done ", rel->x, rel->y, r->dropped);
 	} else if (distinct < 2) {
 		snprintf(r->why, sizeof r->why, "x = %.60s takes one value (%.6g) over the %d rows",
 		         rel->x, r->x[0], r->n);
@@ -156,7 +159,11 @@ static int write_json(const char *path, const char *source, int nrow, double con
 		const struct dc_fit_result *r = &res[k];
 		cJSON *j = cJSON_CreateObject();
 		ok = j && cJSON_AddItemToArray(arr, j) &&
-		     cJSON_AddStringToObject(j, "name", r->rel.name) &&
+		     cJSON_AddStringToObject(j, "name", r->name) &&
+		     cJSON_AddStringToObject(j, "relation", r->rel.name) &&
+		     cJSON_AddStringToObject(j, "table", r->table) &&
+		     (r->of_point >= 0 ? cJSON_AddNumberToObject(j, "point", r->of_point) != NULL
+		                       : cJSON_AddNullToObject(j, "point") != NULL) &&
 		     cJSON_AddStringToObject(j, "description", r->rel.doc ? r->rel.doc : "") &&
 		     cJSON_AddStringToObject(j, "x", r->rel.x) && cJSON_AddStringToObject(j, "y", r->rel.y) &&
 		     dc_json_add_num(j, "expected_slope", r->rel.expected) &&
@@ -178,7 +185,7 @@ static int write_json(const char *path, const char *source, int nrow, double con
 		ok = ok &&
 		     cJSON_AddBoolToObject(j, "expected_in_ci", isfinite(r->rel.expected) &&
 		                           r->rel.expected >= f->slope_lo && r->rel.expected <= f->slope_hi) &&
-		     add_array(j, "points", r->n, NULL, r->point) && add_array(j, "x_values", r->n, r->x, NULL) &&
+		     add_array(j, r->of_point >= 0 ? "steps" : "points", r->n, NULL, r->point) && add_array(j, "x_values", r->n, r->x, NULL) &&
 		     add_array(j, "y_values", r->n, r->y, NULL) &&
 		     (r->figure[0] ? cJSON_AddStringToObject(j, "figure", r->figure) != NULL
 		                   : cJSON_AddNullToObject(j, "figure") != NULL);
@@ -200,13 +207,76 @@ void dc_fit_results_free(struct dc_fit_result *res, int n)
 	free(res);
 }
 
+/* The done points of the sweep table t: their numbers and directories. */
+static int done_points(const struct dc_csv_table *t, int *npt, int **num, char ***dir, char *err)
+{
+	const int cs = dc_csv_table_column(t, "status"), cp = dc_csv_table_column(t, "point"),
+	          cd = dc_csv_table_column(t, "dir");
+	*npt = 0;
+	*num = malloc((size_t)(t->nrow > 0 ? t->nrow : 1) * sizeof **num);
+	*dir = malloc((size_t)(t->nrow > 0 ? t->nrow : 1) * sizeof **dir);
+	if (!*num || !*dir) {
+		snprintf(err, DC_ERRLEN, "out of memory");
+		return DC_ENOMEM;
+	}
+	if (cp < 0 || cd < 0) {
+		snprintf(err, DC_ERRLEN, "sweep.csv has no column '%s': a per-point relation needs "
+		         "each point's directory", cp < 0 ? "point" : "dir");
+		return DC_EIO;
+	}
+	for (int i = 0; i < t->nrow; i++) {
+		char *const *row = t->cell + (size_t)i * (size_t)t->ncol;
+		if (strcmp(row[cs], "done") != 0)
+			continue;
+		(*num)[*npt] = atoi(row[cp]);
+		(*dir)[*npt] = row[cd];
+		(*npt)++;
+	}
+	return DC_OK;
+}
+
+/* Fits relation rel to the table at DIR/table (read here unless t is
+ * given) into r. */
+static int fit_table(const char *dir, const char *table, const struct dc_csv_table *t,
+                     const struct dc_relation *rel, int of_point, double conf,
+                     struct dc_fit_result *r, char *err)
+{
+	r->rel = *rel;
+	r->of_point = of_point;
+	snprintf(r->table, sizeof r->table, "%s", table);
+	if (of_point >= 0)
+		snprintf(r->name, sizeof r->name, "%.80s-p%04d", rel->name, of_point);
+	else
+		snprintf(r->name, sizeof r->name, "%.90s", rel->name);
+	if (t)
+		return fit_one(t, rel, conf, r, err);
+	struct dc_csv_table own;
+	char path[4400];
+	snprintf(path, sizeof path, "%s/%s", dir, table);
+	/* a point without a readable steps table is one fit skipped, not the end
+	 * of the others */
+	char msg[DC_ERRLEN];
+	if (dc_csv_table_read(path, &own, msg) != DC_OK) {
+		snprintf(r->why, sizeof r->why, "%.600s", msg);
+		return DC_OK;
+	}
+	int rc = DC_OK;
+	if (dc_csv_table_column(&own, "step") < 0)
+		snprintf(r->why, sizeof r->why, "%.300s has no column 'step': not a steps table", path);
+	else
+		rc = fit_one(&own, rel, conf, r, err);
+	dc_csv_table_free(&own);
+	return rc;
+}
+
 int dc_sweep_fit(const char *dir, const struct dc_relation *rel, int nrel, double conf,
-                 int figures, struct dc_fit_result **res_out, char *err)
+                 int figures, struct dc_fit_result **res_out, int *nres_out, char *err)
 {
 	struct dc_csv_table t;
 	char path[4300];
 
 	*res_out = NULL;
+	*nres_out = 0;
 	snprintf(path, sizeof path, "%s/sweep.csv", dir);
 	int rc = dc_csv_table_read(path, &t, err);
 	if (rc != DC_OK)
@@ -216,44 +286,62 @@ int dc_sweep_fit(const char *dir, const struct dc_relation *rel, int nrel, doubl
 		dc_csv_table_free(&t);
 		return DC_EIO;
 	}
-	struct dc_fit_result *res = calloc((size_t)(nrel > 0 ? nrel : 1), sizeof *res);
-	if (!res) {
-		dc_csv_table_free(&t);
+	int npt = 0, *num = NULL, nper = 0;
+	char **pdir = NULL;
+	for (int k = 0; k < nrel; k++)
+		nper += rel[k].per_point != 0;
+	if (nper > 0)
+		rc = done_points(&t, &npt, &num, &pdir, err);
+	const int nres = nrel - nper + nper * npt;
+	struct dc_fit_result *res = calloc((size_t)(nres > 0 ? nres : 1), sizeof *res);
+	if (rc == DC_OK && !res) {
 		snprintf(err, DC_ERRLEN, "out of memory");
-		return DC_ENOMEM;
+		rc = DC_ENOMEM;
 	}
+	int m = 0;
 	for (int k = 0; rc == DC_OK && k < nrel; k++) {
-		res[k].rel = rel[k];
-		rc = fit_one(&t, &rel[k], conf, &res[k], err);
+		if (!rel[k].per_point) {
+			rc = fit_table(dir, "sweep.csv", &t, &rel[k], -1, conf, &res[m++], err);
+			continue;
+		}
+		for (int p = 0; rc == DC_OK && p < npt; p++) {
+			char table[128];
+			snprintf(table, sizeof table, "%.100s/steps.csv", pdir[p]);
+			rc = fit_table(dir, table, NULL, &rel[k], num[p], conf, &res[m++], err);
+		}
 	}
+	free(num);
+	free(pdir);
 	if (rc == DC_OK && figures) {
-		for (int k = 0; rc == DC_OK && k < nrel; k++) {
+		for (int k = 0; rc == DC_OK && k < nres; k++) {
+			const struct dc_relation *rk = &res[k].rel;
 			if (!res[k].ok)
 				continue;
 			char sub[4300], title[256];
 			snprintf(sub, sizeof sub, "%s/fits", dir);
 			rc = dc_io_mkdir(sub, err);
-			snprintf(res[k].figure, sizeof res[k].figure, "fits/%.100s.png", rel[k].name);
+			snprintf(res[k].figure, sizeof res[k].figure, "fits/%.100s.png", res[k].name);
 			snprintf(path, sizeof path, "%s/%s", dir, res[k].figure);
-			snprintf(title, sizeof title, "%.60s: %.80s against %.80s", rel[k].name, rel[k].y,
-			         rel[k].x);
-			struct dc_plot_fit pf = { title, rel[k].x, rel[k].y, res[k].n, res[k].x, res[k].y,
+			snprintf(title, sizeof title, "%.70s: %.80s against %.80s", res[k].name, rk->y,
+			         rk->x);
+			struct dc_plot_fit pf = { title, rk->x, rk->y, res[k].n, res[k].x, res[k].y,
 			                          res[k].fit.slope, res[k].fit.intercept,
 			                          res[k].fit.slope_lo, res[k].fit.slope_hi, conf,
-			                          rel[k].expected };
+			                          rk->expected };
 			if (rc == DC_OK)
 				rc = dc_plot_fit(path, &pf, err);
 		}
 	}
 	if (rc == DC_OK) {
 		snprintf(path, sizeof path, "%s/fits.json", dir);
-		rc = write_json(path, "sweep.csv", t.nrow, conf, res, nrel, err);
+		rc = write_json(path, "sweep.csv", t.nrow, conf, res, nres, err);
 	}
 	dc_csv_table_free(&t);
 	if (rc != DC_OK) {
-		dc_fit_results_free(res, nrel);
+		dc_fit_results_free(res, nres);
 		return rc;
 	}
 	*res_out = res;
+	*nres_out = nres;
 	return DC_OK;
 }

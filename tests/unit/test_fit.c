@@ -4,7 +4,8 @@
  * give the slope and 95 % interval of the textbook formulas, computed here
  * independently (normal equations, covariance s^2 (X'X)^-1, closed-form t);
  * the expressions; and dc_sweep_fit over a sweep.csv written here (status
- * filter, quoting, held columns, skipped relations, fits.json). */
+ * filter, quoting, held columns, skipped relations, fits.json), and the
+ * per-point fits over each done point's steps.csv. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -13,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <cmocka.h>
 #include <cjson/cJSON.h>
@@ -248,9 +250,12 @@ static void test_sweep_fit(void **state)
 	int nrel;
 	const struct dc_relation *rel = dc_relations(&nrel);
 	struct dc_fit_result *res;
-	assert_int_equal(dc_sweep_fit(dir, rel, nrel, 0.95, 0, &res, err), DC_OK);
+	int nres;
+	assert_int_equal(dc_sweep_fit(dir, rel, nrel, 0.95, 0, &res, &nres, err), DC_OK);
+	/* the per-point relation (thetac_eps) is skipped per point here: the points
+	 * have no steps.csv -- an error, said in err */
 	int seen = 0;
-	for (int k = 0; k < nrel; k++) {
+	for (int k = 0; k < nres; k++) {
 		const struct dc_fit_result *r = &res[k];
 		if (strcmp(r->rel.name, "fc_gap") == 0) {
 			seen++;
@@ -271,14 +276,24 @@ static void test_sweep_fit(void **state)
 		}
 	}
 	assert_int_equal(seen, 3);
-	dc_fit_results_free(res, nrel);
+	int skipped_points = 0;
+	for (int k = 0; k < nres; k++)
+		if (strcmp(res[k].rel.name, "thetac_eps") == 0) {
+			assert_false(res[k].ok);
+			assert_non_null(strstr(res[k].why, "steps.csv"));
+			assert_int_equal(res[k].of_point, skipped_points);
+			skipped_points++;
+		}
+	assert_int_equal(skipped_points, 5);   /* the five done points, not the others */
+	assert_int_equal(nres, nrel - 1 + 5);
+	dc_fit_results_free(res, nres);
 
 	/* fits.json: the numbers, exactly */
 	char *text = tu_file_read(tu_path(path, dir, "fits.json"), NULL);
 	cJSON *j = cJSON_Parse(text);
 	assert_non_null(j);
 	const cJSON *fits = cJSON_GetObjectItemCaseSensitive(j, "fits");
-	assert_int_equal(cJSON_GetArraySize(fits), nrel);
+	assert_int_equal(cJSON_GetArraySize(fits), nres);
 	const cJSON *gap = cJSON_GetArrayItem(fits, 0);
 	assert_string_equal(cJSON_GetObjectItemCaseSensitive(gap, "name")->valuestring, "fc_gap");
 	assert_close(cJSON_GetObjectItemCaseSensitive(gap, "slope")->valuedouble, -2.0,
@@ -291,16 +306,81 @@ static void test_sweep_fit(void **state)
 
 	/* a relation of one's own, and one naming no column */
 	struct dc_relation mine[2] = {
-		{ "nw", "R_r", "n_w", NAN, "", "" },
-		{ "bad", "R_q", "F_c", NAN, "", "" },
+		{ "nw", "R_r", "n_w", NAN, "", "", 0 },
+		{ "bad", "R_q", "F_c", NAN, "", "", 0 },
 	};
-	assert_int_equal(dc_sweep_fit(dir, mine, 1, 0.9, 0, &res, err), DC_OK);
+	assert_int_equal(dc_sweep_fit(dir, mine, 1, 0.9, 0, &res, &nres, err), DC_OK);
+	assert_int_equal(nres, 1);
 	assert_true(res[0].ok);
 	assert_int_equal(res[0].n, 5);
-	dc_fit_results_free(res, 1);
-	assert_int_equal(dc_sweep_fit(dir, mine + 1, 1, 0.95, 0, &res, err), DC_EINVAL);
+	dc_fit_results_free(res, nres);
+	assert_int_equal(dc_sweep_fit(dir, mine + 1, 1, 0.95, 0, &res, &nres, err), DC_EINVAL);
 	assert_non_null(strstr(err, "unknown name 'R_q'"));
 	assert_non_null(strstr(err, "bad"));
+}
+
+/* Per-point fits: each done point's steps.csv, theta_c = c eps^b on the rows
+ * with a cone (nan before, as a run writes it); the slope comes back to
+ * round-off, the rows without a cone are left out, a failed point gets no
+ * fit, and an unknown column names the table. */
+static void test_per_point_fit(void **state)
+{
+	const char *dir = *state;
+	char path[TU_PATH_MAX], sub[TU_PATH_MAX], err[DC_ERRLEN];
+	tu_file_write_text(tu_path(path, dir, "sweep.csv"),
+	                   "point,dir,R_c,status,message\n0,p0000,2,done,\n1,p0001,8,failed,boom\n"
+	                   "2,p0002,16,done,\n");
+	static const double c[3] = { 0.9, 0, 0.5 }, b[3] = { 0.25, 0, 0 };
+	for (int p = 0; p < 3; p += 2) {
+		char name[16];
+		snprintf(name, sizeof name, "p%04d", p);
+		tu_path(sub, dir, name);
+		assert_int_equal(mkdir(sub, 0755), 0);
+		FILE *f = fopen(tu_path(path, sub, "steps.csv"), "w");
+		assert_non_null(f);
+		fputs("step,eps,force,n_cones,theta_c\n", f);
+		for (int k = 0; k <= 10; k++) {
+			double eps = 0.05 * k;
+			if (k < 4)
+				fprintf(f, "%d,%.17g,0.1,0,nan\n", k, eps);
+			else
+				fprintf(f, "%d,%.17g,0.1,1,%.17g\n", k, eps, c[p] * pow(eps, b[p]));
+		}
+		fclose(f);
+	}
+	int nrel, nres;
+	const struct dc_relation *all = dc_relations(&nrel), *rel = NULL;
+	for (int k = 0; k < nrel; k++)
+		if (strcmp(all[k].name, "thetac_eps") == 0)
+			rel = &all[k];
+	assert_non_null(rel);
+	assert_true(rel->per_point);
+	struct dc_fit_result *res;
+	assert_int_equal(dc_sweep_fit(dir, rel, 1, 0.95, 0, &res, &nres, err), DC_OK);
+	assert_int_equal(nres, 2);
+	for (int m = 0; m < 2; m++) {
+		const int p = 2 * m;
+		char want[32];
+		snprintf(want, sizeof want, "thetac_eps-p%04d", p);
+		assert_string_equal(res[m].name, want);
+		assert_int_equal(res[m].of_point, p);
+		assert_true(res[m].ok);
+		assert_int_equal(res[m].n, 7);
+		assert_int_equal(res[m].dropped, 4);
+		assert_int_equal(res[m].point[0], 4);   /* per point: the steps fitted */
+		if (b[p] == 0)
+			assert_true(fabs(res[m].fit.slope) <= 64 * TU_EPS);
+		else
+			assert_close(res[m].fit.slope, b[p], 64 * TU_EPS, "per-point slope");
+		assert_close(res[m].fit.prefactor, c[p], 256 * TU_EPS, "per-point prefactor");
+	}
+	assert_string_equal(res[1].table, "p0002/steps.csv");
+	dc_fit_results_free(res, nres);
+
+	const struct dc_relation bad = { "bad", "eps", "F_c", NAN, "", "", 1 };
+	assert_int_equal(dc_sweep_fit(dir, &bad, 1, 0.95, 0, &res, &nres, err), DC_EINVAL);
+	assert_non_null(strstr(err, "unknown name 'F_c'"));
+	assert_non_null(strstr(err, "p0000/steps.csv"));
 }
 
 static int setup(void **state)
@@ -319,6 +399,7 @@ int main(void)
 		cmocka_unit_test(test_fit_errors),
 		cmocka_unit_test(test_expressions),
 		cmocka_unit_test_setup_teardown(test_sweep_fit, setup, tu_tmpdir_teardown),
+		cmocka_unit_test_setup_teardown(test_per_point_fit, setup, tu_tmpdir_teardown),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
