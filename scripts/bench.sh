@@ -6,8 +6,8 @@
 #   1. force-evaluation throughput: bench_kernels (particle-evaluations/s,
 #      1 and 2 threads) beside the exported damped deck's atom-steps/s
 #      (bench_md_steps MD steps, 1 and 2 MPI ranks); and the same damped
-#      dynamics in dcone (dcone run protocol=damped, one load step of about
-#      as many MD steps, 1 and 2 threads): MD steps/s, equal work
+#      dynamics in dcone (dcone run protocol=damped pull_speed=0.2, one load
+#      step of about as many MD steps, 1 and 2 threads): MD steps/s, equal work
 #   2. time to solution over eps 0 -> eps_max at the default load step:
 #      dcone run, the LAMMPS damped pull (then a hold of the clamp) and
 #      LAMMPS FIRE per load step with a capped iteration count
@@ -156,7 +156,9 @@ declare -A mdrate
 for th in 1 2; do
 	rates=()
 	for r in $(seq "$repeats"); do
-		OMP_NUM_THREADS=$th "$dcone" run protocol=damped eps_max=0.005 steps=1 dump_every=0 -j "$th" -q \
+		# pull_speed 0.2 mm/ms: one load step is about 2,100 MD steps, as many as
+		# LAMMPS's $md_bench (at the auto 0.019 mm/ms it would be ten times more)
+		OMP_NUM_THREADS=$th "$dcone" run protocol=damped pull_speed=0.2 eps_max=0.005 steps=1 dump_every=0 -j "$th" -q \
 			-o "$tmp/dmd-$th-$r" >"$tmp/dmd-$th-$r.out" 2>&1 || die "dcone run protocol=damped failed: $(tail -1 "$tmp/dmd-$th-$r.out")"
 		# row 1: iterations = MD steps, seconds = its wall time
 		read -r nmd sec < <(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
@@ -312,7 +314,7 @@ echo "  The 'Bond section only' row divides LAMMPS's rate by the Bond share, the
 echo "- dcone time to solution: 'OMP_NUM_THREADS=N dcone run eps_max=$eps_max steps=$steps -j N' wall time (runs: ${dtime[1.n]} at 1 thread, median$([ -n "${dtime[2]:-}" ] && echo "; ${dtime[2.n]} at 2 threads"));"
 echo "  Newton + CHOLMOD, ftol 1e-8 N; converged steps (incl. step 0): ${dconv[1]} at 1 thread."
 echo "- dcone damped MD: velocity Verlet + viscous damping, the same sheet, contact and auto md_dt/md_damping as the deck;"
-echo "  row 1 of 'dcone run protocol=damped eps_max=0.005 steps=1' (MD steps / its wall time x atoms), median of $repeats."
+echo "  row 1 of 'dcone run protocol=damped pull_speed=0.2 eps_max=0.005 steps=1' (MD steps / its wall time x atoms), median of $repeats."
 echo "- LAMMPS damped: 1 rank, pull speed $pull_speed mm/ms (m/s), damping gamma = dcone's md_damping, dt $dt_md ms, $md_steps MD steps"
 echo "  ($md_per per load step); time = lmp's wall time less the hold's loop (median of $ldamp_n; pull loop alone $(median "${dloop[@]}") s)."
 echo "  Hold: clamp stopped at eps = $eps_max for $hold_steps MD steps ($hold_ms ms, fix viscous on): F $f_pull N at the end of"
