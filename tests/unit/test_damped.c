@@ -53,6 +53,9 @@ static void small_params(struct dc_params *p, int law)
 	 * edge chattering under damping (residual 5e-4 N after an 8 ms hold):
 	 * see docs/model.md. */
 	p->contact_law = law;
+	/* 0.01 (R_p - R_c) omega_min: ten times the auto speed, to keep the
+	 * test short; the holds below relax whatever lag it leaves */
+	p->pull_speed = 0.06;
 	if (dc_params_resolve(p, NULL, err) != DC_OK)
 		fail_msg("%s", err);
 }
@@ -109,6 +112,15 @@ static void energy_conservation(int law)
 {
 	struct dc_params p;
 	small_params(&p, law);
+	/* Velocity Verlet's error is O(dt^2) only where the force is smooth on
+	 * the scale of a step.  A particle crossing Hooke's ramp (width w) at the
+	 * normal speed v spends w/v in it; at the auto w = 1e-5 h = 5e-7 mm and
+	 * v ~ pull_speed = 0.06 mm/ms that is 8e-6 ms, half a step: the ramp is
+	 * a kink to the integrator and the drift's ratio falls anywhere in
+	 * [0.5, 3.2] (measured: it depends on which contact crosses during T).
+	 * w = 1e-3 h makes the crossing 56 steps long, so the order is tested. */
+	if (law == DC_CONTACT_HOOKE)
+		p.contact_ramp = 1e-3 * p.h;
 	struct dc_experiment *ex = make(&p);
 	struct dc_step st;
 	step(ex, &st);
