@@ -38,7 +38,7 @@
 #include "dcone/obs_out.h"
 
 static const char usage[] =
-	"usage: dcone analyze DIR [-o OUT]\n"
+	"usage: dcone analyze DIR [-o OUT] [cone_touch=VALUE]\n"
 	"       dcone analyze --dump FILE_OR_GLOB [--data LAMMPS.data] [KEY=VALUE ...] -o OUT\n"
 	"\n"
 	"Recomputes the observables (n_w, A_w, n_cones, n_narrow, theta_c, the cones,\n"
@@ -48,6 +48,8 @@ static const char usage[] =
 	"parameters as for 'dcone run' (R_p, R_r, R_c, h, q0, ring_lip,\n"
 	"contact_radius, offset, ...); atoms are matched to the lattice sites by their\n"
 	"reference positions, from the first frame (the flat sheet) or from --data.\n"
+	"cone_touch=VALUE [mm] re-reads the cones with another touching threshold\n"
+	"(docs/parameters.md); the run's other parameters come from DIR/case.ini.\n"
 	"\n"
 	"  -o, --output OUT      where to write (required with --dump)\n"
 	"      --dump PATTERN    LAMMPS text dump(s): a file or a quoted glob; frames in\n"
@@ -437,7 +439,7 @@ static int analyze(struct analyze *A, const char *out, const char *pattern,
 		}
 	}
 	const int n = A->s->n;
-	rc = dc_obs_out_init(&A->obs, A->s, dc_experiment_ring(A->ex), 1, err);
+	rc = dc_obs_out_init(&A->obs, A->s, dc_experiment_ring(A->ex), A->p.cone_touch, 1, err);
 	if (rc != DC_OK)
 		goto out;
 	A->obs_ready = 1;
@@ -545,7 +547,7 @@ int cmd_analyze(int argc, char **argv)
 			free(A.prov);
 			return cli_usage_error("analyze", "--data goes with --dump");
 		}
-		if (argc - optind != 1) {
+		if (argc - optind < 1 || strchr(argv[optind], '=')) {
 			free(A.prov);
 			return cli_usage_error("analyze", "expected one run directory (or --dump). See "
 			                       "'dcone analyze -h'.");
@@ -557,6 +559,25 @@ int cmd_analyze(int argc, char **argv)
 		}
 		snprintf(ini, sizeof ini, "%s/case.ini", A.dir);
 		rc = dc_params_load_ini(&A.p, A.prov, ini, err);
+		/* the analysis' own parameters may change; the run's may not (the
+		 * snapshots are of that sheet, ring and load) */
+		static const char *const analysis_keys[] = { "cone_touch" };
+		for (int i = optind + 1; rc == DC_OK && i < argc; i++) {
+			const char *eq = strchr(argv[i], '=');
+			size_t len = eq ? (size_t)(eq - argv[i]) : 0;
+			int ok = 0;
+			for (size_t k = 0; k < sizeof analysis_keys / sizeof analysis_keys[0]; k++)
+				ok |= len == strlen(analysis_keys[k]) &&
+				      strncmp(argv[i], analysis_keys[k], len) == 0;
+			if (!ok) {
+				free(A.prov);
+				return cli_usage_error("analyze", "'%s' (from the command line): after a run "
+				                       "directory only the analysis parameters (cone_touch) "
+				                       "may be given as KEY=VALUE; the run's own come from "
+				                       "its case.ini", argv[i]);
+			}
+			rc = cli_params_assign(&A.p, A.prov, argv[i], err);
+		}
 	} else {
 		if (!out) {
 			free(A.prov);
@@ -576,8 +597,10 @@ int cmd_analyze(int argc, char **argv)
 			return cli_usage_error("analyze", "%s", err);
 		}
 	}
-	if (rc == DC_OK)
-		rc = dc_params_resolve(&A.p, A.prov, err);
+	if (rc == DC_OK && dc_params_resolve(&A.p, A.prov, err) != DC_OK) {
+		free(A.prov);
+		return cli_usage_error("analyze", "%s", err);   /* a bad value: the user's */
+	}
 	if (rc == DC_OK)
 		rc = dc_experiment_create(&A.ex, &A.p, err);
 	if (rc == DC_OK) {

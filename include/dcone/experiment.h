@@ -93,6 +93,9 @@ struct dc_params {
 	/* output */
 	int dump_every;        /* snapshot every k steps (0: first and last only) */
 	int threads;           /* OpenMP threads (0: all cores) */
+	/* analysis */
+	double cone_touch;     /* the sheet touches the ring where their gap is at most
+	                          this [mm]; auto = h/4 (dcone/analysis.h, cones) */
 };
 
 /* One load step's record: one row of steps.csv. */

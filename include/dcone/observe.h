@@ -37,9 +37,11 @@ struct dc_observer {
 	double *gap;            /* nbin */
 };
 
-/* s and the ring must outlive the observer (the ring is copied). */
+/* s and the ring must outlive the observer (the ring is copied).  touch:
+ * the cones' touching threshold [mm] (dc_cone_opts.touch; 0: its default,
+ * h/4); a run passes its cone_touch. */
 int dc_observer_init(struct dc_observer *ob, const struct dc_sheet *s,
-                     const struct dc_ring *ring, char *err);
+                     const struct dc_ring *ring, double touch, char *err);
 void dc_observer_free(struct dc_observer *ob);
 
 struct dc_step_obs {

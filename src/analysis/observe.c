@@ -7,7 +7,7 @@
 #include "dcone/observe.h"
 
 int dc_observer_init(struct dc_observer *ob, const struct dc_sheet *s,
-                     const struct dc_ring *ring, char *err)
+                     const struct dc_ring *ring, double touch, char *err)
 {
 	memset(ob, 0, sizeof *ob);
 	ob->sheet = s;
@@ -17,6 +17,8 @@ int dc_observer_init(struct dc_observer *ob, const struct dc_sheet *s,
 		return rc;
 	dc_wrinkle_opts_default(&ob->wo, s->p.R_p, s->p.q0, s->p.h);
 	dc_cone_opts_default(&ob->co, s->p.q0, ring->R_t, s->p.h);
+	if (touch > 0)
+		ob->co.touch = touch;
 	ob->nbin = (int)ceil(4.0 * M_PI * ring->R_t / s->p.q0);
 	ob->work = malloc((size_t)ob->wo.nphi * sizeof *ob->work);
 	ob->gap = malloc((size_t)ob->nbin * sizeof *ob->gap);

@@ -123,6 +123,10 @@ static const struct dc_param_info table[] = {
 	  NULL, "snapshot every k steps, and the first and last (0: only those)" },
 	{ "threads", DC_PARAM_INT, F(threads), "-", "1", 1, NULL, DC_RULE_INT_NONNEG, NULL,
 	  "OpenMP threads (0: OpenMP's default, all cores)" },
+	/* analysis */
+	{ "cone_touch", DC_PARAM_DOUBLE, F(cone_touch), "mm", "auto", 0, "h/4", DC_RULE_POSITIVE,
+	  NULL, "cones: the sheet touches the ring where their gap is at most this; the "
+	  "lifted arcs between touching points are the cones" },
 };
 
 enum { NPARAMS = (int)(sizeof table / sizeof table[0]) };
@@ -598,6 +602,21 @@ static int resolve(struct dc_params *p, struct dc_params_prov *prov, char *err)
 		p->q0 = 10.0 * p->h;
 		if (prov)
 			prov->derived[iq0] = 1;
+	}
+	if (p->cone_touch == 0.0) {
+		p->cone_touch = p->h / 4.0;
+		if (prov)
+			prov->derived[ROW(cone_touch)] = 1;
+	}
+	/* a cone is a lifted arc whose gap rises above h somewhere (lift_min,
+	 * dcone/analysis.h); the touching threshold must lie below that */
+	if (!(p->cone_touch <= p->h)) {
+		int rows[] = { ROW(cone_touch), ROW(h) };
+		snprintf(err, DC_ERRLEN, "cone_touch = %.15g must not exceed h = %.15g: a cone's "
+		         "lifted arc must rise above h, so the sheet cannot touch the ring at gaps "
+		         "beyond it", p->cone_touch, p->h);
+		add_sources(err, prov, rows, 2);
+		return DC_EINVAL;
 	}
 
 	if (!(p->R_c < p->R_r)) {

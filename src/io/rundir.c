@@ -440,7 +440,7 @@ static int alloc_run(struct dc_rundir *r, const struct dc_checkpoint *ck, char *
 		return DC_ENOMEM;
 	}
 	int rc = dc_obs_out_init(&r->obs, dc_experiment_sheet(r->ex), dc_experiment_ring(r->ex),
-	                         dc_experiment_last_step(&r->p) + 1, err);
+	                         r->p.cone_touch, dc_experiment_last_step(&r->p) + 1, err);
 	if (rc != DC_OK)
 		return rc;
 	r->obs_ready = 1;

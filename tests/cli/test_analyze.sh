@@ -22,6 +22,9 @@ geom=(R_p=8 R_r=5 R_c=3 h=0.05)
 obs() { awk -F, 'NR==1{for(i=1;i<=NF;i++)c[$i]=i}
 	{print $c["step"]","$c["n_w"]","$c["A_w"]","$c["n_cones"]","$c["n_narrow"]","$c["theta_c"]}' "$1"; }
 
+# column $2 of steps.csv $1, by name
+col() { awk -F, -v k="$2" 'NR==1{for(i=1;i<=NF;i++)c[$i]=i; next} {print $c[k]}' "$1"; }
+
 "$DCONE_BIN" run "${geom[@]}" eps_max=0.16 steps=8 dump_every=1 -j 1 -q -o r >out 2>err ||
 	fail "run failed: $(cat err)"
 check "the run prints nothing on stderr: $(cat err)" [ ! -s err ]
@@ -41,6 +44,28 @@ check "analyze: same cones.csv" cmp -s r/cones.csv r/analysis/cones.csv
 check "analyze: same events.csv" cmp -s r/events.csv r/analysis/events.csv
 check "analyze: figures" [ -s r/analysis/figures/top_height.png ]
 
+# cone_touch: its auto value (h/4) given explicitly reproduces the run; a
+# larger threshold counts more of the sheet as touching, so every lifted
+# arc shrinks, splits or goes: the summed half-angles of each step's arcs
+# (cones.csv) cannot grow; one above h (a cone's least lift) is refused, and
+# so is a parameter of the run itself
+"$DCONE_BIN" analyze r -o t1 cone_touch=0.0125 >out 2>err || fail "analyze cone_touch failed: $(cat err)"
+check "analyze cone_touch = h/4: same cones.csv" cmp -s r/cones.csv t1/cones.csv
+"$DCONE_BIN" analyze r -o t2 cone_touch=0.05 >out 2>err || fail "analyze cone_touch=h failed: $(cat err)"
+arcsum() { awk -F, 'NR==1{for(i=1;i<=NF;i++)c[$i]=i; next} {s[$c["step"]] += $c["half_angle"]}
+	END {for (k in s) print k, s[k]}' "$1" | sort -n; }
+check "analyze cone_touch = h: no step's arcs grow" \
+	awk 'NR==FNR {a[$1] = $2; next} ($1 in a) && $2 > a[$1] + 1e-12 {bad = 1} END {exit bad}' \
+	<(arcsum r/cones.csv) <(arcsum t2/cones.csv)
+status=0
+"$DCONE_BIN" analyze r -o t4 cone_touch=1 >out 2>err || status=$?
+check "analyze cone_touch = 1 > h exits 2 (got $status)" [ "$status" -eq 2 ]
+check "analyze cone_touch = 1 says why: $(cat err)" grep -q "must not exceed h" err
+status=0
+"$DCONE_BIN" analyze r -o t3 R_p=9 >out 2>err || status=$?
+check "analyze DIR R_p=9 exits 2 (got $status)" [ "$status" -eq 2 ]
+check "analyze DIR R_p=9 says why: $(cat err)" grep -q "only the analysis parameters" err
+
 "$DCONE_BIN" analyze --dump 'r/snapshots/step_*.dump' "${geom[@]}" -o d >out 2>err ||
 	fail "analyze --dump failed: $(cat err)"
 check "analyze --dump: same observables" \
@@ -50,8 +75,6 @@ check "analyze --dump: same observables" \
 # the events compare exactly (not eps_unstable, the solver's, column 10)
 check "analyze --dump: same events" \
 	[ "$(cut -d, -f1,5-9 r/events.csv)" = "$(cut -d, -f1,5-9 d/events.csv)" ]
-# column $2 of steps.csv $1, by name
-col() { awk -F, -v k="$2" 'NR==1{for(i=1;i<=NF;i++)c[$i]=i; next} {print $c[k]}' "$1"; }
 # close A B COL [FIRST]: column COL of A (from its data row FIRST on) and of
 # B agree to 1e-12 relative (or 1e-15 at zero): the same sums over the same
 # bonds at the same %.17g positions, so round-off at most

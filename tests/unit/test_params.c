@@ -463,6 +463,7 @@ static void test_resolve_auto(void **state)
 	assert_true(p.contact_radius == 0.25);
 	assert_true(p.contact_k == 4.0 / 3.0 * 3600 * 0.5); /* Hooke: (4/3) E reach */
 	assert_true(p.max_step == 0.5);
+	assert_true(p.cone_touch == 0.05 / 4);
 	/* resolving again changes nothing */
 	struct dc_params again = p;
 	assert_int_equal(dc_params_resolve(&again, &prov, err), DC_OK);
@@ -479,6 +480,7 @@ static void test_resolve_auto(void **state)
 	assert_int_equal(dc_params_set(&p, &prov, "md_damping", "2", "x", err), DC_OK);
 	assert_int_equal(dc_params_set(&p, &prov, "pull_speed", "0.1", "x", err), DC_OK);
 	assert_int_equal(dc_params_set(&p, &prov, "hold_at_eps", "0.5", "x", err), DC_OK);
+	assert_int_equal(dc_params_set(&p, &prov, "cone_touch", "0.01", "x", err), DC_OK);
 	assert_int_equal(dc_params_resolve(&p, &prov, err), DC_OK);
 	assert_true(p.q0 == 0.6 && p.contact_radius == 0.4 && p.contact_k == 77 &&
 	            p.max_step == 0.1);
