@@ -38,7 +38,7 @@
 #include "dcone/obs_out.h"
 
 static const char usage[] =
-	"usage: dcone analyze DIR [-o OUT] [cone_touch=VALUE]\n"
+	"usage: dcone analyze DIR [-o OUT] [cone_touch=VALUE] [cone_angle=ring|sheet]\n"
 	"       dcone analyze --dump FILE_OR_GLOB [--data LAMMPS.data] [KEY=VALUE ...] -o OUT\n"
 	"\n"
 	"Recomputes the observables (n_w, A_w, n_cones, n_narrow, theta_c, the cones,\n"
@@ -48,8 +48,9 @@ static const char usage[] =
 	"parameters as for 'dcone run' (R_p, R_r, R_c, h, q0, ring_lip,\n"
 	"contact_radius, offset, ...); atoms are matched to the lattice sites by their\n"
 	"reference positions, from the first frame (the flat sheet) or from --data.\n"
-	"cone_touch=VALUE [mm] re-reads the cones with another touching threshold\n"
-	"(docs/parameters.md); the run's other parameters come from DIR/case.ini.\n"
+	"cone_touch=VALUE [mm] and cone_angle=ring|sheet re-read the cones with another\n"
+	"touching threshold or in the flat sheet's angles (docs/parameters.md); the\n"
+	"run's other parameters come from DIR/case.ini.\n"
 	"\n"
 	"  -o, --output OUT      where to write (required with --dump)\n"
 	"      --dump PATTERN    LAMMPS text dump(s): a file or a quoted glob; frames in\n"
@@ -439,7 +440,8 @@ static int analyze(struct analyze *A, const char *out, const char *pattern,
 		}
 	}
 	const int n = A->s->n;
-	rc = dc_obs_out_init(&A->obs, A->s, dc_experiment_ring(A->ex), A->p.cone_touch, 1, err);
+	const struct dc_observe_opts oo = { A->p.cone_touch, A->p.cone_angle };
+	rc = dc_obs_out_init(&A->obs, A->s, dc_experiment_ring(A->ex), &oo, 1, err);
 	if (rc != DC_OK)
 		goto out;
 	A->obs_ready = 1;
@@ -561,7 +563,7 @@ int cmd_analyze(int argc, char **argv)
 		rc = dc_params_load_ini(&A.p, A.prov, ini, err);
 		/* the analysis' own parameters may change; the run's may not (the
 		 * snapshots are of that sheet, ring and load) */
-		static const char *const analysis_keys[] = { "cone_touch" };
+		static const char *const analysis_keys[] = { "cone_touch", "cone_angle" };
 		for (int i = optind + 1; rc == DC_OK && i < argc; i++) {
 			const char *eq = strchr(argv[i], '=');
 			size_t len = eq ? (size_t)(eq - argv[i]) : 0;
@@ -572,7 +574,8 @@ int cmd_analyze(int argc, char **argv)
 			if (!ok) {
 				free(A.prov);
 				return cli_usage_error("analyze", "'%s' (from the command line): after a run "
-				                       "directory only the analysis parameters (cone_touch) "
+				                       "directory only the analysis parameters (cone_touch, "
+				                       "cone_angle) "
 				                       "may be given as KEY=VALUE; the run's own come from "
 				                       "its case.ini", argv[i]);
 			}

@@ -205,9 +205,21 @@ int dc_cones_from_contacts(int n, const double *x, const unsigned char *contact,
  * sheet's triangulated mid-surface in that bin, sampled at spacing q0/4 on
  * each lattice triangle with a vertex within reach + 2 q0 of the
  * centre-line; INFINITY for a bin with no such point.  Default nbin:
- * ceil(4 pi R_t / q0) (bins of q0/2 at the ring). */
+ * ceil(4 pi R_t / q0) (bins of q0/2 at the ring).
+ *
+ * The angle that bins a sample is its angle about the ring's axis in x
+ * (x_ref NULL), or, with x_ref the reference positions (3n, the flat sheet,
+ * centre at the origin), the polar angle of the same material point in the
+ * flat sheet: where marks made at the contact line fall once the sheet is
+ * flattened again, the measure of the paper's experiments (2 theta_c =
+ * 2 s_c / r on the flattened sheet).  The two differ by the sheet's
+ * in-plane motion: a rigid rotation shifts the first and not the second,
+ * and the material drawn inward towards the ring spreads over a wider
+ * material angle in a lifted arc than it spans at the ring. */
+enum dc_cone_angle { DC_CONE_ANGLE_RING = 0, DC_CONE_ANGLE_SHEET = 1 };
 int dc_ring_gap_profile(const struct dc_lattice_map *m, const struct dc_ring *r,
-                        const double *x, int nbin, double *g, char *err);
+                        const double *x, const double *x_ref, int nbin, double *g,
+                        char *err);
 
 /* Lifted arcs from a gap profile (see above).  All bins touching: no cone;
  * no bin touching: no cone either (the sheet is off the ring: n_touch = 0). */

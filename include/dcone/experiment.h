@@ -96,6 +96,8 @@ struct dc_params {
 	/* analysis */
 	double cone_touch;     /* the sheet touches the ring where their gap is at most
 	                          this [mm]; auto = h/4 (dcone/analysis.h, cones) */
+	int cone_angle;        /* enum dc_cone_angle: the cones' angles about the ring's
+	                          axis, or in the flat sheet (dc_ring_gap_profile) */
 };
 
 /* One load step's record: one row of steps.csv. */

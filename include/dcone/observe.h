@@ -32,16 +32,23 @@ struct dc_observer {
 	struct dc_lattice_map map;
 	struct dc_wrinkle_opts wo;
 	struct dc_cone_opts co;
+	int material;           /* cones in the flat sheet's angles (cone_angle = sheet) */
 	int nbin;               /* bins of the gap profile */
 	double *work;           /* wo.nphi */
 	double *gap;            /* nbin */
 };
 
-/* s and the ring must outlive the observer (the ring is copied).  touch:
- * the cones' touching threshold [mm] (dc_cone_opts.touch; 0: its default,
- * h/4); a run passes its cone_touch. */
+/* How the cones are read (a run passes its cone_touch and cone_angle). */
+struct dc_observe_opts {
+	double cone_touch;      /* dc_cone_opts.touch [mm]; 0: its default, h/4 */
+	int cone_angle;         /* enum dc_cone_angle: angles about the ring's axis, or
+	                           of the material points in the flat sheet */
+};
+
+/* s and the ring must outlive the observer (the ring is copied); o NULL:
+ * the defaults. */
 int dc_observer_init(struct dc_observer *ob, const struct dc_sheet *s,
-                     const struct dc_ring *ring, double touch, char *err);
+                     const struct dc_ring *ring, const struct dc_observe_opts *o, char *err);
 void dc_observer_free(struct dc_observer *ob);
 
 struct dc_step_obs {

@@ -148,7 +148,8 @@ int dc_cones_from_contacts(int n, const double *x, const unsigned char *contact,
 }
 
 int dc_ring_gap_profile(const struct dc_lattice_map *m, const struct dc_ring *r,
-                        const double *x, int nbin, double *g, char *err)
+                        const double *x, const double *x_ref, int nbin, double *g,
+                        char *err)
 {
 	if (nbin < 1) {
 		snprintf(err, DC_ERRLEN, "gap profile: nbin = %d must be positive", nbin);
@@ -190,6 +191,12 @@ int dc_ring_gap_profile(const struct dc_lattice_map *m, const struct dc_ring *r,
 						double s = hypot(q[0], q[1]);
 						double sep = hypot(s - r->R_t, q[2] - r->z_t) - r->reach;
 						double phi = atan2(q[1], q[0]);
+						if (x_ref) {
+							const double *r0 = x_ref + 3 * v[0], *r1 = x_ref + 3 * v[1],
+							             *r2 = x_ref + 3 * v[2];
+							phi = atan2(w0 * r0[1] + w1 * r1[1] + w2 * r2[1],
+							            w0 * r0[0] + w1 * r1[0] + w2 * r2[0]);
+						}
 						int bin = (int)floor((phi + M_PI) / (2.0 * M_PI) * nbin);
 						if (bin < 0)
 							bin = 0;

@@ -7,7 +7,7 @@
 #include "dcone/observe.h"
 
 int dc_observer_init(struct dc_observer *ob, const struct dc_sheet *s,
-                     const struct dc_ring *ring, double touch, char *err)
+                     const struct dc_ring *ring, const struct dc_observe_opts *o, char *err)
 {
 	memset(ob, 0, sizeof *ob);
 	ob->sheet = s;
@@ -17,8 +17,9 @@ int dc_observer_init(struct dc_observer *ob, const struct dc_sheet *s,
 		return rc;
 	dc_wrinkle_opts_default(&ob->wo, s->p.R_p, s->p.q0, s->p.h);
 	dc_cone_opts_default(&ob->co, s->p.q0, ring->R_t, s->p.h);
-	if (touch > 0)
-		ob->co.touch = touch;
+	if (o && o->cone_touch > 0)
+		ob->co.touch = o->cone_touch;
+	ob->material = o && o->cone_angle == DC_CONE_ANGLE_SHEET;
 	ob->nbin = (int)ceil(4.0 * M_PI * ring->R_t / s->p.q0);
 	ob->work = malloc((size_t)ob->wo.nphi * sizeof *ob->work);
 	ob->gap = malloc((size_t)ob->nbin * sizeof *ob->gap);
@@ -46,7 +47,8 @@ int dc_observe(struct dc_observer *ob, const double *x, struct dc_step_obs *o,
 	int rc = dc_wrinkles_measure(&ob->map, x, &ob->wo, ob->work, NULL, &w, err);
 	if (rc != DC_OK)
 		return rc;
-	rc = dc_ring_gap_profile(&ob->map, &ob->ring, x, ob->nbin, ob->gap, err);
+	rc = dc_ring_gap_profile(&ob->map, &ob->ring, x, ob->material ? ob->sheet->x0 : NULL,
+	                         ob->nbin, ob->gap, err);
 	if (rc == DC_OK)
 		rc = dc_cones_from_gap(ob->nbin, ob->gap, &ob->co, cone, DC_OBS_CONE_CAP, &cs, err);
 	if (rc != DC_OK)

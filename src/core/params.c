@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dcone/analysis.h"
 #include "dcone/forces.h"
 #include "dcone/io.h"
 #include "dcone/params.h"
@@ -18,6 +19,7 @@ static const char *const solver_names[] = { "newton", "fire", NULL };
 static const char *const on_fail_names[] = { "continue", "stop", NULL };
 static const char *const protocol_names[] = { "quasistatic", "damped", NULL };
 static const char *const predictor_names[] = { "guarded", "secant", NULL };
+static const char *const cone_angle_names[] = { "ring", "sheet", NULL };
 
 /* Enum names must sit at the index of their value. */
 _Static_assert(DC_CONTACT_HOOKE == 0 && DC_CONTACT_HERTZ == 1, "law_names order");
@@ -25,6 +27,7 @@ _Static_assert(DC_SOLVER_NEWTON == 0 && DC_SOLVER_FIRE == 1, "solver_names order
 _Static_assert(DC_ON_FAIL_CONTINUE == 0 && DC_ON_FAIL_STOP == 1, "on_fail_names order");
 _Static_assert(DC_PROTOCOL_QUASISTATIC == 0 && DC_PROTOCOL_DAMPED == 1, "protocol_names order");
 _Static_assert(DC_PREDICTOR_GUARDED == 0 && DC_PREDICTOR_SECANT == 1, "predictor_names order");
+_Static_assert(DC_CONE_ANGLE_RING == 0 && DC_CONE_ANGLE_SHEET == 1, "cone_angle_names order");
 
 #define F(field) offsetof(struct dc_params, field)
 
@@ -127,6 +130,9 @@ static const struct dc_param_info table[] = {
 	{ "cone_touch", DC_PARAM_DOUBLE, F(cone_touch), "mm", "auto", 0, "h/4", DC_RULE_POSITIVE,
 	  NULL, "cones: the sheet touches the ring where their gap is at most this; the "
 	  "lifted arcs between touching points are the cones" },
+	{ "cone_angle", DC_PARAM_ENUM, F(cone_angle), "-", "ring", DC_CONE_ANGLE_RING, NULL,
+	  DC_RULE_NAME, cone_angle_names, "cones: angles about the ring's axis in the deformed "
+	  "sheet (ring) or of the same material points in the flat sheet (sheet)" },
 };
 
 enum { NPARAMS = (int)(sizeof table / sizeof table[0]) };

@@ -12,12 +12,12 @@
 enum { NRAY = 12 };
 
 int dc_obs_out_init(struct dc_obs_out *o, const struct dc_sheet *s, const struct dc_ring *ring,
-                    double touch, int cap, char *err)
+                    const struct dc_observe_opts *oo, int cap, char *err)
 {
 	memset(o, 0, sizeof *o);
 	o->sheet = s;
 	o->R_r = ring->R_t - ring->reach;
-	int rc = dc_observer_init(&o->ob, s, ring, touch, err);
+	int rc = dc_observer_init(&o->ob, s, ring, oo, err);
 	if (rc != DC_OK)
 		return rc;
 	rc = dc_obs_series_init(&o->ser, cap, err);

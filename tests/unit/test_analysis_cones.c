@@ -308,7 +308,7 @@ static void test_gap_profile_sheet(void **state)
 	int nb = (int)ceil(4 * M_PI * R_T / Q0);
 	double *g = malloc((size_t)nb * sizeof *g);
 	char err[DC_ERRLEN];
-	assert_int_equal(dc_ring_gap_profile(&f->m, &ring, f->x, nb, g, err), DC_OK);
+	assert_int_equal(dc_ring_gap_profile(&f->m, &ring, f->x, NULL, nb, g, err), DC_OK);
 	struct dc_cone_opts o;
 	dc_cone_opts_default(&o, Q0, R_T, H);
 	struct dc_cone cone[16];
@@ -331,12 +331,65 @@ static void test_gap_profile_sheet(void **state)
 	 * the ring by a plane (|g| below touch), so no cone */
 	for (int i = 0; i < f->s.n; i++)
 		f->x[3 * i + 2] = 0;
-	assert_int_equal(dc_ring_gap_profile(&f->m, &ring, f->x, nb, g, err), DC_OK);
+	assert_int_equal(dc_ring_gap_profile(&f->m, &ring, f->x, NULL, nb, g, err), DC_OK);
 	for (int b = 0; b < nb; b++)
 		assert_true(fabs(g[b]) < o.touch);
 	assert_int_equal(dc_cones_from_gap(nb, g, &o, cone, 16, &cs, err), DC_OK);
 	assert_int_equal(cs.n_arcs, 0);
 	assert_int_equal(cs.n_touch, nb);
+	free(g);
+}
+
+/* The flat sheet's angles (x_ref): the sectors of test_gap_profile_sheet,
+ * marked on the material, then the whole sheet turned rigidly by beta about
+ * the ring's axis.  About the ring's axis the arcs turn by beta; in the flat
+ * sheet's angles they stay where they were marked, to the same tolerance
+ * as there plus the offset's parallax (the sheet's centre is OFFSET from the
+ * axis: at most OFFSET / (R_t - q0) of angle at the ring). */
+static void test_gap_profile_material(void **state)
+{
+	struct fixture *f = *state;
+	struct dc_ring ring = { R_T, REACH, REACH, 1, DC_CONTACT_HERTZ, 0.0 };
+	const double beta = 0.3, cb = cos(beta), sb = sin(beta);
+	for (int i = 0; i < f->s.n; i++) {
+		double x0 = f->s.x0[3 * i] + OFFSET, y0 = f->s.x0[3 * i + 1];
+		double phi = atan2(y0, x0);
+		f->x[3 * i] = cb * x0 - sb * y0;
+		f->x[3 * i + 1] = sb * x0 + cb * y0;
+		f->x[3 * i + 2] = 0;
+		for (int a = 0; a < NARC; a++)
+			if (in_arc(phi, &ARCS[a]))
+				f->x[3 * i + 2] = -1.0;
+	}
+	int nb = (int)ceil(4 * M_PI * R_T / Q0);
+	double *g = malloc((size_t)nb * sizeof *g);
+	char err[DC_ERRLEN];
+	struct dc_cone_opts o;
+	dc_cone_opts_default(&o, Q0, R_T, H);
+	struct dc_cone cone[16];
+	struct dc_cone_set cs;
+	const double tol = Q0 / (R_T - Q0) + M_PI / nb, parallax = OFFSET / (R_T - Q0);
+	for (int material = 0; material <= 1; material++) {
+		assert_int_equal(dc_ring_gap_profile(&f->m, &ring, f->x, material ? f->s.x0 : NULL,
+		                                     nb, g, err), DC_OK);
+		assert_int_equal(dc_cones_from_gap(nb, g, &o, cone, 16, &cs, err), DC_OK);
+		assert_int_equal(cs.n_arcs, NARC);
+		/* cones are ordered by centre: find each marked arc's */
+		for (int k = 0; k < NARC; k++) {
+			double want = ARCS[k].centre + (material ? 0.0 : beta), best = 10;
+			int m = -1;
+			for (int c = 0; c < cs.n_arcs; c++)
+				if (circ(cone[c].centre, want) < best) {
+					best = circ(cone[c].centre, want);
+					m = c;
+				}
+			double t = tol + (material ? parallax : 0.0);
+			if (best > t || fabs(cone[m].half_angle - ARCS[k].half) > t)
+				fail_msg("%s angles, arc %d: centre %.4f half %.4f, want %.4f %.4f +- %.4f",
+				         material ? "sheet" : "ring", k, cone[m].centre, cone[m].half_angle,
+				         want, ARCS[k].half, t);
+		}
+	}
 	free(g);
 }
 
@@ -348,6 +401,7 @@ int main(void)
 		cmocka_unit_test(test_contact_mask),
 		cmocka_unit_test(test_gap_synthetic),
 		cmocka_unit_test(test_gap_profile_sheet),
+		cmocka_unit_test(test_gap_profile_material),
 	};
 	return cmocka_run_group_tests(tests, setup, teardown);
 }
