@@ -68,7 +68,7 @@ struct dc_params {
 	 * LAMMPS deck (forces N, energies mJ).  auto: md_mass = 1.39e-3 h
 	 * (sqrt3/2) q0^2, md_dt = 0.5/omega_max (the one used is lowered to a
 	 * whole number of steps per load step), md_damping = omega_min,
-	 * pull_speed = 0.001 (R_p - R_c) omega_min, hold_at_eps = eps_max
+	 * pull_speed = 0.0005 (R_p - R_c) omega_min, hold_at_eps = eps_max
 	 * (dc_md_omega_max, dc_md_omega_min below) */
 	double md_mass;        /* particle mass [g], auto */
 	double md_dt;          /* largest time step [ms], auto */

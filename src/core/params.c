@@ -92,7 +92,7 @@ static const struct dc_param_info table[] = {
 	  "omega_min = sqrt(B/(rho h)) (pi/(R_p - R_c))^2", DC_RULE_POSITIVE, NULL,
 	  "damped: gamma of the viscous force -gamma m v (LAMMPS fix viscous m gamma)" },
 	{ "pull_speed", DC_PARAM_DOUBLE, F(pull_speed), "mm/ms", "auto", 0,
-	  "0.001 (R_p - R_c) omega_min", DC_RULE_POSITIVE, NULL,
+	  "0.0005 (R_p - R_c) omega_min", DC_RULE_POSITIVE, NULL,
 	  "damped: speed of the clamp (mm/ms = m/s)" },
 	{ "hold_at_eps", DC_PARAM_DOUBLE, F(hold_at_eps), "-", "auto", 0, "eps_max",
 	  DC_RULE_POSITIVE, NULL,
@@ -754,7 +754,7 @@ static int resolve(struct dc_params *p, struct dc_params_prov *prov, char *err)
 			prov->derived[igam] = 1;
 	}
 	if (p->pull_speed == 0.0) {
-		p->pull_speed = 0.001 * (p->R_p - p->R_c) * dc_md_omega_min(p);
+		p->pull_speed = 0.0005 * (p->R_p - p->R_c) * dc_md_omega_min(p);
 		if (prov)
 			prov->derived[iv] = 1;
 	}
