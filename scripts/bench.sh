@@ -157,7 +157,7 @@ for th in 1 2; do
 	rates=()
 	for r in $(seq "$repeats"); do
 		# pull_speed 0.2 mm/ms: one load step is about 2,100 MD steps, as many as
-		# LAMMPS's $md_bench (at the auto 0.019 mm/ms it would be ten times more)
+		# LAMMPS's $md_bench (at the auto 0.0096 mm/ms it would be twenty times more)
 		OMP_NUM_THREADS=$th "$dcone" run protocol=damped pull_speed=0.2 eps_max=0.005 steps=1 dump_every=0 -j "$th" -q \
 			-o "$tmp/dmd-$th-$r" >"$tmp/dmd-$th-$r.out" 2>&1 || die "dcone run protocol=damped failed: $(tail -1 "$tmp/dmd-$th-$r.out")"
 		# row 1: iterations = MD steps, seconds = its wall time
