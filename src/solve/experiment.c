@@ -409,6 +409,7 @@ static int next_damped(struct dc_experiment *ex, struct dc_step *st, int k, char
 	                                                 r.E_kin);
 	st->stable = -1;
 	st->n_shifted = 0;
+	st->eps_unstable = NAN;   /* no solver says where a branch was lost */
 	ex->d_prev = ex->d;
 	ex->d = d;
 	return DC_OK;

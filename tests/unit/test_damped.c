@@ -290,6 +290,7 @@ static void test_rows(void **state)
 	step(ex, &st);
 	assert_true(st.iterations > 0 && st.E_kin > 0 && st.time > 0 && st.converged == 1);
 	assert_true(st.stable == -1);
+	assert_true(isnan(st.eps_unstable));   /* a solver's notion: none here */
 	/* the clamp moves at pull_speed: time = d / v */
 	assert_true(fabs(st.time - st.d / p.pull_speed) < 1e-9 * st.time);
 	dc_experiment_destroy(ex);
