@@ -18,9 +18,17 @@
 #      F_c; 1/2 the guide line of n_w): reported, not pass/fail checks,
 #      docs/validation.md discusses the differences
 #
+#   3. with VALIDATE_STUDIES=1, the paper's other studies from examples/
+#      (docs/validation.md reports them; about 2 h more on 2 cores): F_c
+#      against h (fc_vs_h.ini then fc_vs_h_fine.ini), the clamp varied
+#      (thetac_vs_rc.ini: theta_c against 1 - R_c/R_r, F_c against the gap),
+#      theta_c against eps (thetac_vs_eps.ini), n_w against R_r/(R_p - R_r)
+#      (nw_vs_ratio.ini): each dcone sweep + dcone fit, the fits printed
+#      beside the paper's slopes (reported, not pass/fail)
+#
 # Environment: DCONE_BIN, DCONE_BUILD_DIR (set by make validate);
 # VALIDATE_DIR (default runs/validate; reruns resume), VALIDATE_JOBS
-# (sweep points at once, default 2), VALIDATE_QUICK=1.
+# (sweep points at once, default 2), VALIDATE_QUICK=1, VALIDATE_STUDIES=1.
 set -euo pipefail
 
 die() { echo "validate.sh: $*" >&2; exit 1; }
@@ -106,6 +114,30 @@ for bf in 1 0.19245; do
 done
 echo "  the paper: F_c against the gap, slope -2.08 in its simulations (-1.93 in experiments);"
 echo "  n_w against R_r/(R_p - R_r): its Fig. 5a's guide line has slope 1/2"
+
+# ---- 3. the other studies (VALIDATE_STUDIES=1) -----------------------------------
+if [ "${VALIDATE_STUDIES:-0}" = 1 ]; then
+	# study PLAN RELATION...: the sweep, then the fits
+	study() {
+		local plan=$1
+		shift
+		local rels=()
+		for r in "$@"; do rels+=(--relation "$r"); done
+		echo
+		echo "== 3. examples/$plan.ini (-j $jobs)"
+		t0=$(date +%s)
+		"$dcone" sweep "$src/examples/$plan.ini" -o "$out/$plan" -j "$jobs" -q || true
+		echo "  wall $(($(date +%s) - t0)) s"
+		"$dcone" fit "$out/$plan" "${rels[@]}" 2>&1 | sed 's/^/  /' || true
+	}
+	study fc_vs_h fc_h
+	study fc_vs_h_fine fc_h fc_collapse
+	study thetac_vs_rc thetac_rc fc_gap
+	study thetac_vs_eps thetac_eps
+	study nw_vs_ratio nw_ratio
+	echo "  the paper: F_c ~ h^3.23 (simulations; 3 in the collapse), theta_c/1.21 ~ 1 - R_c/R_r,"
+	echo "  theta_c constant in eps away from the d-cone limit, n_w ~ (R_r/(R_p - R_r))^(1/2)"
+fi
 
 echo
 [ "$failures" = 0 ] || { echo "validate: $failures check(s) failed"; exit 1; }
