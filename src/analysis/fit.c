@@ -20,8 +20,9 @@ static const struct dc_relation relations[] = {
 	  "critical force against the thickness: F_c ~ h^3", 0 },
 	{ "fc_collapse", "h*(R_p - R_c)/(R_r - R_c)^2", "F_c*(1 - nu^2)/(E*h^2)", 1, "",
 	  "the collapse of F_c: slope 1 is what F_c ~ h^3 and F_c ~ (R_r - R_c)^-2 give", 0 },
-	{ "nw_ratio", "R_r/(R_p - R_r)", "n_w", 0.5, "h,E,R_p",
-	  "wrinkle number at the onset of cones against R_r/(R_p - R_r)", 0 },
+	{ "nw_ratio", "R_r/(R_p - R_r)", "n_w", 0.5, "h,E",
+	  "wrinkle number at the onset of cones against R_r/(R_p - R_r) (the ring or the "
+	  "sheet varied)", 0 },
 	{ "thetac_rc", "1 - R_c/R_r", "theta_c/theta_dcone", 1, "",
 	  "cone half-angle over the d-cone's 1.21 rad against 1 - R_c/R_r", 0 },
 	{ "thetac_rp", "1 - R_r/R_p", "theta_c/theta_dcone", 1, "",
