@@ -294,17 +294,28 @@ static void test_gap_synthetic(void **state)
 
 /* The sampled surface of a sheet lying flat at z = 0 touches the ring
  * (g = 0 at the ring's radius) except in sectors pushed down by 1 mm. */
-static void test_gap_profile_sheet(void **state)
+/* The flat sheet at its offset, the sectors ARCS (angles about the ring's
+ * axis) pushed down by 1 mm, then all of it turned by beta about the axis. */
+static void mark_sectors(struct fixture *f, double beta)
 {
-	struct fixture *f = *state;
-	struct dc_ring ring = { R_T, REACH, REACH, 1, DC_CONTACT_HERTZ, 0.0 };
+	const double cb = cos(beta), sb = sin(beta);
 	for (int i = 0; i < f->s.n; i++) {
-		double phi = atan2(f->x[3 * i + 1], f->x[3 * i]);
+		double x0 = f->s.x0[3 * i] + OFFSET, y0 = f->s.x0[3 * i + 1];
+		double phi = atan2(y0, x0);
+		f->x[3 * i] = cb * x0 - sb * y0;
+		f->x[3 * i + 1] = sb * x0 + cb * y0;
 		f->x[3 * i + 2] = 0;
 		for (int a = 0; a < NARC; a++)
 			if (in_arc(phi, &ARCS[a]))
 				f->x[3 * i + 2] = -1.0;
 	}
+}
+
+static void test_gap_profile_sheet(void **state)
+{
+	struct fixture *f = *state;
+	struct dc_ring ring = { R_T, REACH, REACH, 1, DC_CONTACT_HERTZ, 0.0 };
+	mark_sectors(f, 0.0);
 	int nb = (int)ceil(4 * M_PI * R_T / Q0);
 	double *g = malloc((size_t)nb * sizeof *g);
 	char err[DC_ERRLEN];
@@ -350,17 +361,8 @@ static void test_gap_profile_material(void **state)
 {
 	struct fixture *f = *state;
 	struct dc_ring ring = { R_T, REACH, REACH, 1, DC_CONTACT_HERTZ, 0.0 };
-	const double beta = 0.3, cb = cos(beta), sb = sin(beta);
-	for (int i = 0; i < f->s.n; i++) {
-		double x0 = f->s.x0[3 * i] + OFFSET, y0 = f->s.x0[3 * i + 1];
-		double phi = atan2(y0, x0);
-		f->x[3 * i] = cb * x0 - sb * y0;
-		f->x[3 * i + 1] = sb * x0 + cb * y0;
-		f->x[3 * i + 2] = 0;
-		for (int a = 0; a < NARC; a++)
-			if (in_arc(phi, &ARCS[a]))
-				f->x[3 * i + 2] = -1.0;
-	}
+	const double beta = 0.3;
+	mark_sectors(f, beta);
 	int nb = (int)ceil(4 * M_PI * R_T / Q0);
 	double *g = malloc((size_t)nb * sizeof *g);
 	char err[DC_ERRLEN];
