@@ -185,7 +185,10 @@ int cmd_fit(int argc, char **argv)
 			               ? "inside" : "outside");
 		printf("\n");
 	}
-	printf("wrote %s/fits.json%s\n", dir, figures ? " and the figures in fits/" : "");
+	int nfig = 0;
+	for (int k = 0; k < nres; k++)
+		nfig += res[k].figure[0] != '\0';
+	printf("wrote %s/fits.json%s\n", dir, nfig ? " and the figures in fits/" : "");
 	dc_fit_results_free(res, nres);
 	return CLI_OK;
 }

@@ -41,7 +41,7 @@ eps_max = 0.06
 on_fail = stop
 [zip]
 R_r = 4, 4.4, 7, 4.2
-steps = 3, 20, 6, 6
+steps = 3, 60, 6, 6
 max_iter = 50, 50, 50, 1
 EOF
 
@@ -57,11 +57,11 @@ for f in plan.ini points.csv sweep.csv p0000/steps.csv p0001/summary.json p0002/
 	check "ref/$f exists" [ -s "ref/$f" ]
 done
 check "ref/plan.ini is the plan, byte for byte" cmp -s plan.ini ref/plan.ini
-check "points.csv lists the points" [ "$(cat ref/points.csv)" = "$(printf 'point,dir,R_r,steps,max_iter\n0,p0000,4,3,50\n1,p0001,4.4,20,50\n2,p0002,7,6,50\n3,p0003,4.2,6,1')" ]
+check "points.csv lists the points" [ "$(cat ref/points.csv)" = "$(printf 'point,dir,R_r,steps,max_iter\n0,p0000,4,3,50\n1,p0001,4.4,60,50\n2,p0002,7,6,50\n3,p0003,4.2,6,1')" ]
 check "sweep.csv has a header and 4 rows" [ "$(wc -l <ref/sweep.csv)" -eq 5 ]
 check "sweep.csv header" grep -q '^point,dir,R_p,R_r,R_c,h,E,steps,max_iter,status,F_c,eps_c,F_c_step,n_w,.*,N_max,.*,theta_c,.*,steps,converged_steps,.*,message,wall_seconds$' ref/sweep.csv
 for k in 0 1; do
-	n=$((k == 0 ? 4 : 21))
+	n=$((k == 0 ? 4 : 61))
 	check "point $k done" [ "$(column ref status $k)" = done ]
 	check "point $k: $n steps" [ "$(column ref steps $k)" = $n ]
 	check "point $k is an ordinary run directory" [ "$(wc -l <"ref/p000$k/steps.csv")" -eq $((n + 1)) ]
@@ -80,11 +80,16 @@ sweep --collect ref
 check "--collect exits 0 ($err)" [ "$status" -eq 0 ]
 check "--collect gives the same sweep.csv" cmp -s "$tmp/ref.csv" ref/sweep.csv
 
-# dcone fit on it: two done rows are too few for any relation, each says why
+# dcone fit on it: two done rows are too few for any relation of the table,
+# and the per-point one (theta_c against eps) finds no cone in either done
+# point's steps: the six relations and the two points' fits each say why
 status=0
 "$DCONE_BIN" fit ref >"$tmp/out" 2>"$tmp/err" || status=$?
 check "dcone fit exits 0 ($(cat "$tmp/err"))" [ "$status" -eq 0 ]
-check "every relation is skipped with its reason: $(cat "$tmp/out")" [ "$(grep -c ' skipped: .*needs 3$\| skipped: .* holds it fixed$' "$tmp/out")" -eq 6 ]
+check "every relation is skipped with its reason: $(cat "$tmp/out")" [ "$(grep -c ' skipped: .*needs 3$\| skipped: .* holds it fixed$' "$tmp/out")" -eq 8 ]
+check "the per-point fits are named by point: $(cat "$tmp/out")" \
+	[ "$(grep -c '^thetac_eps-p000[01] .*skipped' "$tmp/out")" -eq 2 ]
+check "no figures are announced: $(cat "$tmp/out")" grep -q 'fits.json$' "$tmp/out"
 check "fits.json is written" grep -q '"skipped":' ref/fits.json
 check "no figure without a fit" [ ! -e ref/fits ]
 status=0
@@ -112,7 +117,7 @@ wait_for() {
 	done
 	return 1
 }
-# point 0 (3 steps) has ended and point 1 (20 steps) is midway
+# point 0 (3 steps) has ended and point 1 (60 steps, so that it is still running when the restarted sweep is killed below) is midway
 midway='[ -f b/p0000/point.json ] && [ -f b/p0001/checkpoint.bin ] && [ ! -f b/p0001/point.json ]'
 
 "$DCONE_BIN" sweep plan.ini -o b -j 2 -q >"$tmp/out" 2>"$tmp/err" &
