@@ -440,8 +440,7 @@ static int analyze(struct analyze *A, const char *out, const char *pattern,
 		}
 	}
 	const int n = A->s->n;
-	const struct dc_observe_opts oo = { A->p.cone_touch, A->p.cone_angle };
-	rc = dc_obs_out_init(&A->obs, A->s, dc_experiment_ring(A->ex), &oo, 1, err);
+	rc = dc_obs_out_init(&A->obs, A->ex, 1, err);
 	if (rc != DC_OK)
 		goto out;
 	A->obs_ready = 1;

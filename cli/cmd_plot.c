@@ -77,8 +77,7 @@ int cmd_plot(int argc, char **argv)
 	if (rc == DC_OK)
 		rc = dc_experiment_create(&ex, &p, err);
 	if (rc == DC_OK)
-		rc = dc_obs_out_init(&o, dc_experiment_sheet(ex), dc_experiment_ring(ex),
-		                     &(struct dc_observe_opts){ p.cone_touch, p.cone_angle }, 1, err);
+		rc = dc_obs_out_init(&o, ex, 1, err);
 	ready = rc == DC_OK;
 	if (rc == DC_OK)
 		rc = dc_obs_out_load(&o, dir, &rows, &nrows, err);

@@ -25,18 +25,14 @@
 #                        quick 2)
 #   BENCH_PULL_SPEED     the damped pull's clamp speed [mm/ms] (default 0.025:
 #                        at 0.05 mm/ms a hold still lowers the force by 2 %,
-#                        docs/validation.md; quick: dcone's auto pull_speed)
+#                        docs/validation.md; quick: 0.19, a smoke test)
 #   BENCH_REPEATS        repeats of a short (< 30 s) run (default 3): medians
 #   BENCH_DCONE_2T=0     skip the 2-thread dcone time-to-solution row
 #   BENCH_KEEP=1         keep the temporary directory (its path is printed)
 set -euo pipefail
 
-die() { echo "bench.sh: $*" >&2; exit 1; }
-
-src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=${DCONE_BUILD_DIR:-$src/build}
-dcone=${DCONE_BIN:-$build/dcone}
-[ -x "$dcone" ] || die "no dcone executable at $dcone (run make build, or set DCONE_BIN)"
+# shellcheck source=scripts/lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 [ -x "$build/bench_kernels" ] || die "no $build/bench_kernels (run make build, or set DCONE_BUILD_DIR)"
 command -v lmp >/dev/null 2>&1 ||
 	die "lmp (LAMMPS) is not on PATH: install Debian's lammps package (apt-get install lammps) or put lmp on PATH"
@@ -47,8 +43,9 @@ quick=${BENCH_QUICK:-0}
 if [ "$quick" = 1 ]; then
 	eps_max=0.02 steps=4 variant="QUICK (BENCH_QUICK=1): eps 0 -> 0.02, 4 load steps"
 	fire_cap=${BENCH_FIRE_MAX_ITER:-1000} hold_loads=${BENCH_HOLD_LOADS:-2}
-	pull_opt=()
-	[ -n "${BENCH_PULL_SPEED:-}" ] && pull_opt=(--pull-speed "$BENCH_PULL_SPEED")
+	# a smoke test: 0.19 mm/ms (dcone's auto speed before 2026-12-15; the auto
+	# 0.0096 would make this row 20 times longer), far from quasi-static
+	pull_opt=(--pull-speed "${BENCH_PULL_SPEED:-0.19}")
 else
 	eps_max=0.2 steps=40 variant="FULL: eps 0 -> 0.2, 40 load steps of the default 200-step protocol"
 	fire_cap=${BENCH_FIRE_MAX_ITER:-5000} hold_loads=${BENCH_HOLD_LOADS:-10}

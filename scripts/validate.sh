@@ -31,12 +31,8 @@
 # (sweep points at once, default 2), VALIDATE_QUICK=1, VALIDATE_STUDIES=1.
 set -euo pipefail
 
-die() { echo "validate.sh: $*" >&2; exit 1; }
-
-src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=${DCONE_BUILD_DIR:-$src/build}
-dcone=${DCONE_BIN:-$build/dcone}
-[ -x "$dcone" ] || die "no dcone executable at $dcone (run make build, or set DCONE_BIN)"
+# shellcheck source=scripts/lib.sh
+. "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 [ -x "$build/test_eq1_snapshots" ] || die "no $build/test_eq1_snapshots (run make build)"
 out=${VALIDATE_DIR:-$src/runs/validate}
 jobs=${VALIDATE_JOBS:-2}

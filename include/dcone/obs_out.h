@@ -20,9 +20,9 @@ struct dc_obs_out {
 	double *r, *z_rad;           /* nr, 12 nr */
 };
 
-/* oo: as for dc_observer_init. */
-int dc_obs_out_init(struct dc_obs_out *o, const struct dc_sheet *s, const struct dc_ring *ring,
-                    const struct dc_observe_opts *oo, int cap, char *err);
+/* For the sheet and ring of ex (which must outlive o), the cones read with
+ * its parameters' cone_touch and cone_angle; cap: steps of the series. */
+int dc_obs_out_init(struct dc_obs_out *o, const struct dc_experiment *ex, int cap, char *err);
 void dc_obs_out_free(struct dc_obs_out *o);
 
 /* Observes positions x of a step and appends them to the series. */

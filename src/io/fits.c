@@ -55,7 +55,8 @@ static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, 
 		dc_expr_free(ex);
 		return rc;
 	}
-	const int cs = dc_csv_table_column(t, "status"), cp = dc_csv_table_column(t, "point");
+	const int cs = dc_csv_table_column(t, "status"), cp = dc_csv_table_column(t, "point"),
+	          cstep = dc_csv_table_column(t, "step");   /* per point: fit_table checked it */
 	double *vars = malloc((size_t)(t->ncol + 2) * sizeof *vars);
 	r->point = malloc((size_t)(t->nrow > 0 ? t->nrow : 1) * sizeof *r->point);
 	r->x = malloc((size_t)(t->nrow > 0 ? t->nrow : 1) * sizeof *r->x);
@@ -101,8 +102,7 @@ static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, 
 				         held_value[h], v);
 		}
 		/* the point's number, or (per point) the row's step */
-		r->point[r->n] = rel->per_point ? (int)vars[dc_csv_table_column(t, "step")]
-		                 : cp >= 0 ? atoi(row[cp]) : i;
+		r->point[r->n] = rel->per_point ? atoi(row[cstep]) : cp >= 0 ? atoi(row[cp]) : i;
 		r->x[r->n] = x;
 		r->y[r->n] = y;
 		r->n++;

@@ -11,13 +11,16 @@
 
 enum { NRAY = 12 };
 
-int dc_obs_out_init(struct dc_obs_out *o, const struct dc_sheet *s, const struct dc_ring *ring,
-                    const struct dc_observe_opts *oo, int cap, char *err)
+int dc_obs_out_init(struct dc_obs_out *o, const struct dc_experiment *ex, int cap, char *err)
 {
+	const struct dc_sheet *s = dc_experiment_sheet(ex);
+	const struct dc_ring *ring = dc_experiment_ring(ex);
+	const struct dc_params *p = dc_experiment_params(ex);
+	const struct dc_observe_opts oo = { p->cone_touch, p->cone_angle };
 	memset(o, 0, sizeof *o);
 	o->sheet = s;
 	o->R_r = ring->R_t - ring->reach;
-	int rc = dc_observer_init(&o->ob, s, ring, oo, err);
+	int rc = dc_observer_init(&o->ob, s, ring, &oo, err);
 	if (rc != DC_OK)
 		return rc;
 	rc = dc_obs_series_init(&o->ser, cap, err);

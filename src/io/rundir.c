@@ -439,9 +439,7 @@ static int alloc_run(struct dc_rundir *r, const struct dc_checkpoint *ck, char *
 		snprintf(err, DC_ERRLEN, "out of memory for %d particles", n);
 		return DC_ENOMEM;
 	}
-	const struct dc_observe_opts oo = { r->p.cone_touch, r->p.cone_angle };
-	int rc = dc_obs_out_init(&r->obs, dc_experiment_sheet(r->ex), dc_experiment_ring(r->ex),
-	                         &oo, dc_experiment_last_step(&r->p) + 1, err);
+	int rc = dc_obs_out_init(&r->obs, r->ex, dc_experiment_last_step(&r->p) + 1, err);
 	if (rc != DC_OK)
 		return rc;
 	r->obs_ready = 1;

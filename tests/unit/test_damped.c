@@ -32,18 +32,13 @@
 #include "dcone/minimize.h"
 #include "dcone/params.h"
 
+#include "smallcase.h"
+
 static void small_params(struct dc_params *p, int law)
 {
-	char err[DC_ERRLEN];
-	dc_params_defaults(p);
-	p->R_p = 6;
-	p->R_r = 4;
-	p->R_c = 2;
-	p->h = 0.05;
-	p->eps_max = 0.04;
+	tu_small_case(p);
 	p->steps = 2;
 	p->protocol = DC_PROTOCOL_DAMPED;
-	p->threads = 1;
 	p->dump_every = 0;
 	/* Both laws have a stiffness continuous at first contact: Hertz's grows
 	 * from 0 as delta^(1/2); Hooke's ramps from 0 to k over contact_ramp
@@ -53,11 +48,10 @@ static void small_params(struct dc_params *p, int law)
 	 * edge chattering under damping (residual 5e-4 N after an 8 ms hold):
 	 * see docs/model.md. */
 	p->contact_law = law;
-	/* 0.01 (R_p - R_c) omega_min: ten times the auto speed, to keep the
+	/* 0.01 (R_p - R_c) omega_min: twenty times the auto speed, to keep the
 	 * test short; the holds below relax whatever lag it leaves */
 	p->pull_speed = 0.06;
-	if (dc_params_resolve(p, NULL, err) != DC_OK)
-		fail_msg("%s", err);
+	tu_params_resolve(p);
 }
 
 static struct dc_experiment *make(const struct dc_params *p)
@@ -74,13 +68,6 @@ static void step(struct dc_experiment *ex, struct dc_step *st)
 	char err[DC_ERRLEN];
 	if (dc_experiment_next(ex, st, err) != DC_OK)
 		fail_msg("%s", err);
-}
-
-static struct dc_model model_of(const struct dc_experiment *ex)
-{
-	const struct dc_sheet *s = dc_experiment_sheet(ex);
-	return (struct dc_model){ .sheet = s, .ring = dc_experiment_ring(ex),
-	                          .fixed = s->clamped, .nthreads = 1 };
 }
 
 /* Largest |H(t) - H(0)| over time T at time step dt, from (x0, v0), clamp
@@ -128,7 +115,7 @@ static void energy_conservation(int law)
 	assert_true(st.E_kin > 0);
 	struct dc_exp_state es;
 	dc_experiment_get_state(ex, &es);
-	const struct dc_model m = model_of(ex);
+	const struct dc_model m = tu_model_of(ex);
 	const size_t n3 = 3 * (size_t)m.sheet->n;
 	double *x0 = malloc(n3 * sizeof *x0), *v0 = malloc(n3 * sizeof *v0);
 	double *x = malloc(n3 * sizeof *x), *v = malloc(n3 * sizeof *v);
@@ -155,73 +142,6 @@ static void energy_conservation(int law)
 	dc_experiment_destroy(ex);
 }
 
-/* Smallest eigenvalue of the Hessian of m at x (free dofs): inverse
- * iteration on a dense Cholesky factor (the sheet is small). */
-static double lambda_min(const struct dc_model *m, const double *x)
-{
-	char err[DC_ERRLEN];
-	struct dc_hess H;
-	assert_int_equal(dc_hess_build(&H, m->sheet, m->fixed, err), DC_OK);
-	assert_int_equal(dc_model_hessian(m, x, &H), DC_OK);
-	const int N = H.ncol;
-	double *L = malloc((size_t)N * (size_t)N * sizeof *L);
-	double *u = malloc((size_t)N * sizeof *u), *w = malloc((size_t)N * sizeof *w);
-	assert_non_null(L && u && w);
-	for (int r = 0; r < N; r++)
-		for (int c = 0; c <= r; c++)
-			L[(size_t)r * N + c] = dc_hess_get(&H, r, c);
-	for (int j = 0; j < N; j++) {      /* L L^T, lower triangle in place */
-		double d = L[(size_t)j * N + j];
-		for (int k = 0; k < j; k++)
-			d -= L[(size_t)j * N + k] * L[(size_t)j * N + k];
-		assert_true(d > 0);           /* positive definite */
-		d = sqrt(d);
-		L[(size_t)j * N + j] = d;
-		for (int i = j + 1; i < N; i++) {
-			double s = L[(size_t)i * N + j];
-			for (int k = 0; k < j; k++)
-				s -= L[(size_t)i * N + k] * L[(size_t)j * N + k];
-			L[(size_t)i * N + j] = s / d;
-		}
-	}
-	for (int i = 0; i < N; i++)
-		u[i] = 1.0 + 0.1 * sin(1.7 * i);
-	double mu = 0.0;
-	for (int it = 0; it < 200; it++) {
-		double nu = 0.0;
-		for (int i = 0; i < N; i++)
-			nu += u[i] * u[i];
-		nu = sqrt(nu);
-		for (int i = 0; i < N; i++)
-			u[i] /= nu;
-		for (int i = 0; i < N; i++) {  /* w = L^-1 u */
-			double s = u[i];
-			for (int k = 0; k < i; k++)
-				s -= L[(size_t)i * N + k] * w[k];
-			w[i] = s / L[(size_t)i * N + i];
-		}
-		for (int i = N - 1; i >= 0; i--) {  /* w = L^-T w */
-			double s = w[i];
-			for (int k = i + 1; k < N; k++)
-				s -= L[(size_t)k * N + i] * w[k];
-			w[i] = s / L[(size_t)i * N + i];
-		}
-		double uw = 0.0;
-		for (int i = 0; i < N; i++)
-			uw += u[i] * w[i];
-		double prev = mu;
-		mu = uw;                        /* Rayleigh quotient of H^-1 */
-		memcpy(u, w, (size_t)N * sizeof *u);
-		if (it > 5 && fabs(mu - prev) < 1e-10 * fabs(mu))
-			break;
-	}
-	free(L);
-	free(u);
-	free(w);
-	dc_hess_free(&H);
-	return 1.0 / mu;
-}
-
 static void hold_converges_to_equilibrium(int law)
 {
 	char err[DC_ERRLEN];
@@ -235,7 +155,7 @@ static void hold_converges_to_equilibrium(int law)
 	for (int k = 0; k <= 2; k++)
 		step(ex, &st[k]);
 	assert_true(st[2].eps == st[1].eps && st[2].d == st[1].d && st[2].time > st[1].time);
-	const struct dc_model m = model_of(ex);
+	const struct dc_model m = tu_model_of(ex);
 	const int n = m.sheet->n;
 	const size_t n3 = 3 * (size_t)n;
 	double *x = malloc(n3 * sizeof *x), *f = malloc(n3 * sizeof *f);
@@ -261,7 +181,8 @@ static void hold_converges_to_equilibrium(int law)
 	const double *xm = dc_experiment_positions(ex);
 	for (size_t k = 0; k < n3; k++)
 		dx2 += (x[k] - xm[k]) * (x[k] - xm[k]);
-	const double lmin = lambda_min(&m, x);
+	double lmin;   /* the Rayleigh estimate of lambda_min */
+	tu_lambda_min(&m, x, &lmin, NULL);
 	const double bound = 2.0 * fnorm / lmin;
 	print_message("hold %.3g ms: residual %.3e N, |f| %.3e N, lambda_min %.4g N/mm, "
 	              "|x_md - x_eq| %.3e mm <= %.3e mm; F %.6g -> %.6g N (eq %.6g)\n",

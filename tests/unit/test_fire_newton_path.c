@@ -2,7 +2,7 @@
  * with solver = newton and once with solver = fire follows the same branch,
  * load step by load step, to within what the two residuals allow.
  *
- * The sheet is the small one of test_damped.c (R_p = 6, R_r = 4, R_c = 2,
+ * The sheet is tu_small_case's, as in test_damped.c (R_p = 6, R_r = 4, R_c = 2,
  * h = 0.05 mm, q0 = 0.5 mm, 517 particles, 456 free), eps 0 -> 0.04 in 4
  * steps: the clamp climbs 0.08 mm, the sheet touches the ring with 11-16
  * particles and has neither wrinkles nor cones, so the branch is smooth and
@@ -80,170 +80,20 @@
 #include "dcone/minimize.h"
 #include "dcone/params.h"
 
+#include "smallcase.h"
+
 static const double FTOL = 1e-8;        /* [N] both solvers */
 static const long FIRE_MAX_ITER = 20000;
 
 static void small_params(struct dc_params *p, int solver)
 {
-	char err[DC_ERRLEN];
-	dc_params_defaults(p);
-	p->R_p = 6;
-	p->R_r = 4;
-	p->R_c = 2;
-	p->h = 0.05;
-	p->eps_max = 0.04;
+	tu_small_case(p);
 	p->steps = 4;
-	p->threads = 1;
 	p->contact_law = DC_CONTACT_HERTZ;
 	p->solver = solver;
 	p->ftol = FTOL;
 	p->fire_max_iter = FIRE_MAX_ITER;
-	if (dc_params_resolve(p, NULL, err) != DC_OK)
-		fail_msg("%s", err);
-}
-
-static struct dc_model model_of(const struct dc_experiment *ex)
-{
-	const struct dc_sheet *s = dc_experiment_sheet(ex);
-	return (struct dc_model){ .sheet = s, .ring = dc_experiment_ring(ex),
-	                          .fixed = s->clamped, .nthreads = 1 };
-}
-
-/* ---- banded Cholesky on the free dofs ----------------------------------
- * The lattice numbers particles row by row, so the Hessian is banded
- * (half-bandwidth b: three dofs times the index span of a bending triplet,
- * two rows; b = 137 for N = 1368 here): a band factorization costs N b^2,
- * not N^3/3.  Entry (i, k), i - b <= k <= i, at B[i (b+1) + k - i + b]. */
-
-struct band {
-	int n, b;
-	double *a;   /* the matrix, lower band */
-	double *l;   /* its factor */
-};
-
-static double *band_at(double *B, int b, int i, int k)
-{
-	return B + (size_t)i * (size_t)(b + 1) + (size_t)(k - i + b);
-}
-
-/* The Hessian of m at x on the free dofs, as a band. */
-static void band_hessian(const struct dc_model *m, const double *x, struct band *A)
-{
-	char err[DC_ERRLEN];
-	struct dc_hess H;
-	assert_int_equal(dc_hess_build(&H, m->sheet, m->fixed, err), DC_OK);
-	assert_int_equal(dc_model_hessian(m, x, &H), DC_OK);
-	int b = 0;
-	for (int c = 0; c < H.ncol; c++)
-		for (long q = H.colp[c]; q < H.colp[c + 1]; q++)
-			b = c - H.rowi[q] > b ? c - H.rowi[q] : b;
-	A->n = H.ncol;
-	A->b = b;
-	const size_t len = (size_t)A->n * (size_t)(b + 1);
-	A->a = calloc(len, sizeof *A->a);
-	A->l = calloc(len, sizeof *A->l);
-	assert_non_null(A->a);
-	assert_non_null(A->l);
-	for (int c = 0; c < H.ncol; c++)   /* upper (r, c), r <= c: lower (c, r) */
-		for (long q = H.colp[c]; q < H.colp[c + 1]; q++)
-			*band_at(A->a, b, c, H.rowi[q]) = H.val[q];
-	dc_hess_free(&H);
-}
-
-static void band_free(struct band *A)
-{
-	free(A->a);
-	free(A->l);
-}
-
-/* A - shift I = L L^T into A->l; 0, or -1 if not positive definite. */
-static int band_cholesky(struct band *A, double shift)
-{
-	const int n = A->n, b = A->b;
-	memcpy(A->l, A->a, (size_t)n * (size_t)(b + 1) * sizeof *A->l);
-	for (int j = 0; j < n; j++) {
-		const int lo = j - b > 0 ? j - b : 0;
-		double d = *band_at(A->l, b, j, j) - shift;
-		for (int k = lo; k < j; k++)
-			d -= *band_at(A->l, b, j, k) * *band_at(A->l, b, j, k);
-		if (!(d > 0.0))
-			return -1;
-		d = sqrt(d);
-		*band_at(A->l, b, j, j) = d;
-		const int hi = j + b < n - 1 ? j + b : n - 1;
-		for (int i = j + 1; i <= hi; i++) {
-			double s = *band_at(A->l, b, i, j);
-			for (int k = i - b > lo ? i - b : lo; k < j; k++)
-				s -= *band_at(A->l, b, i, k) * *band_at(A->l, b, j, k);
-			*band_at(A->l, b, i, j) = s / d;
-		}
-	}
-	return 0;
-}
-
-/* v = (L L^T)^-1 v */
-static void band_solve(struct band *A, double *v)
-{
-	const int n = A->n, b = A->b;
-	for (int i = 0; i < n; i++) {
-		double s = v[i];
-		for (int k = i - b > 0 ? i - b : 0; k < i; k++)
-			s -= *band_at(A->l, b, i, k) * v[k];
-		v[i] = s / *band_at(A->l, b, i, i);
-	}
-	for (int i = n - 1; i >= 0; i--) {
-		double s = v[i];
-		for (int k = i + 1; k <= (i + b < n - 1 ? i + b : n - 1); k++)
-			s -= *band_at(A->l, b, k, i) * v[k];
-		v[i] = s / *band_at(A->l, b, i, i);
-	}
-}
-
-/* A certified lower bound on the smallest eigenvalue of the Hessian H of m
- * at x (as test_minimizers.c): inverse iteration gives the Rayleigh
- * quotient mu >= lambda_min; a successful factorization of H - sigma I,
- * sigma = 0.9 mu (halved until it succeeds), proves lambda_min > sigma.
- * If u is not NULL (free dofs), it is replaced by H^-1 u. */
-static double lambda_min_bound(const struct dc_model *m, const double *x, double *u)
-{
-	struct band A;
-	band_hessian(m, x, &A);
-	const int n = A.n, b = A.b;
-	assert_int_equal(band_cholesky(&A, 0.0), 0);   /* positive definite */
-	double *v = malloc((size_t)n * sizeof *v);
-	assert_non_null(v);
-	for (int i = 0; i < n; i++)
-		v[i] = 1.0 + 0.5 * sin(1.7 * i);
-	double mu = 0.0;
-	for (int it = 0; it < 5000; it++) {
-		band_solve(&A, v);
-		double nv = 0.0;
-		for (int i = 0; i < n; i++)
-			nv += v[i] * v[i];
-		nv = sqrt(nv);
-		for (int i = 0; i < n; i++)
-			v[i] /= nv;
-		double vav = 0.0;   /* v^T A v, A symmetric from its lower band */
-		for (int i = 0; i < n; i++) {
-			double s = *band_at(A.a, b, i, i) * v[i];
-			for (int k = i - b > 0 ? i - b : 0; k < i; k++)
-				s += 2.0 * *band_at(A.a, b, i, k) * v[k];
-			vav += v[i] * s;
-		}
-		const int done = it > 5 && fabs(vav - mu) <= 1e-10 * vav;
-		mu = vav;
-		if (done)
-			break;
-	}
-	if (u)
-		band_solve(&A, u);
-	double sigma = 0.9 * mu;
-	while (sigma > 1e-12 * mu && band_cholesky(&A, sigma) != 0)
-		sigma *= 0.5;
-	free(v);
-	band_free(&A);
-	assert_true(sigma > 1e-12 * mu);
-	return sigma;
+	tu_params_resolve(p);
 }
 
 /* The forces at x on the free dofs into g (free particles by index, the
@@ -333,7 +183,7 @@ static void test_same_path(void **state)
 	    dc_experiment_create(&exf, &pf, err) != DC_OK)
 		fail_msg("%s", err);
 	/* each run's quantities in its own model (see the top) */
-	const struct dc_model m = model_of(exn), mf = model_of(exf);
+	const struct dc_model m = tu_model_of(exn), mf = tu_model_of(exf);
 	const int n = m.sheet->n;
 	const size_t n3 = 3 * (size_t)n;
 	int nfree = 0;
@@ -372,7 +222,7 @@ static void test_same_path(void **state)
 
 		/* positions */
 		const double fn = free_forces(&m, xn, gn), ff = free_forces(&mf, xf, gf);
-		const double lam_f = lambda_min_bound(&mf, xf, NULL);
+		const double lam_f = tu_lambda_min(&mf, xf, NULL, NULL);
 		memset(w, 0, n3 * sizeof *w);
 		add_clamp_gradient(&m, xn, w);
 		add_clamp_gradient(&mf, xf, w);
@@ -388,7 +238,7 @@ static void test_same_path(void **state)
 				q++;
 			}
 		}
-		const double lam_n = lambda_min_bound(&m, xn, u);   /* u = H_N^-1 wbar */
+		const double lam_n = tu_lambda_min(&m, xn, NULL, u);   /* u = H_N^-1 wbar */
 		const double lam = fmin(lam_n, lam_f);
 		const double ex = norm2(dx, n3);
 		const double bx = 2.0 * (fn + ff) / lam;
