@@ -42,6 +42,9 @@ add_library(dcone STATIC ${DCONE_LIB_SRC})
 target_include_directories(dcone PUBLIC ${PROJECT_SOURCE_DIR}/include
                            PRIVATE ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
 target_compile_options(dcone PRIVATE ${DCONE_WARN})
+# sqrt without errno (nothing here reads errno after a math function), so the
+# force kernels' blocked loops vectorize (docs/performance.md, "Kernels").
+target_compile_options(dcone PRIVATE -fno-math-errno)
 target_compile_definitions(dcone PRIVATE DCONE_BUILD_FLAGS="${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_RELEASE}")
 target_link_libraries(dcone PUBLIC OpenMP::OpenMP_C ${CHOLMOD_LIB} ${SUITESPARSECONFIG_LIB}
                       PkgConfig::CJSON PkgConfig::INIH m)

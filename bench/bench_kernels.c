@@ -71,11 +71,16 @@ static int bench_sheet(double R_p, double q0, int evals)
 	for (int th = 1; th <= 2; th++) {
 		m.nthreads = th;
 		omp_set_num_threads(th);
+		if (dc_model_threads_init(&m, err) != DC_OK) {
+			fprintf(stderr, "bench_kernels: %s\n", err);
+			return 1;
+		}
 		time_eval(&m, x, f, evals / 10 + 1, 1); /* warm-up */
 		double sec = time_eval(&m, x, f, evals, 7);
 		rate[th - 1] = s.n / sec;
 		printf("  %9d particles  %6d bonds/1e3  %d thread%s  %8.3f ms/eval  %10.3e particle-evals/s\n",
 		       s.n, s.bonds.n / 1000, th, th > 1 ? "s" : " ", 1e3 * sec, rate[th - 1]);
+		dc_model_threads_free(&m);
 	}
 	printf("  %9d particles  speed-up 2 threads / 1 thread = %.2f\n", s.n, rate[1] / rate[0]);
 	free(x);

@@ -18,7 +18,12 @@
 # Environment:
 #   DCONE_BIN, DCONE_BUILD_DIR  set by make bench (default build/dcone, build)
 #   BENCH_QUICK=1        smoke test: eps 0 -> 0.02 (4 load steps) instead of
-#                        0 -> 0.2 (40 load steps), short hold and FIRE cap
+#                        the default experiment (eps 0 -> 1, 200 load steps),
+#                        short hold and FIRE cap
+#   BENCH_FIRE_STEPS     load steps of the LAMMPS FIRE row (default 40: eps
+#                        0 -> 0.2; FIRE converges none of them, see below)
+#   BENCH_LMP_RANKS      MPI ranks of the LAMMPS damped pull (default 2 when
+#                        mpirun is there, the faster of the two here; else 1)
 #   BENCH_MD_STEPS       MD steps of the throughput runs (default 2000)
 #   BENCH_FIRE_MAX_ITER  FIRE iterations per load step (default 5000, quick 1000)
 #   BENCH_HOLD_STEPS     MD steps of the hold (default 10 load steps' worth,
@@ -46,10 +51,15 @@ if [ "$quick" = 1 ]; then
 	# a smoke test: 0.19 mm/ms (dcone's auto speed before 2026-12-15; the auto
 	# 0.0096 would make this row 20 times longer), far from quasi-static
 	pull_opt=(--pull-speed "${BENCH_PULL_SPEED:-0.19}")
+	fire_eps=$eps_max fire_steps=$steps
 else
-	eps_max=0.2 steps=40 variant="FULL: eps 0 -> 0.2, 40 load steps of the default 200-step protocol"
+	eps_max=1 steps=200 variant="FULL: the default experiment, eps 0 -> 1 in 200 load steps"
 	fire_cap=${BENCH_FIRE_MAX_ITER:-5000} hold_loads=${BENCH_HOLD_LOADS:-10}
 	pull_opt=(--pull-speed "${BENCH_PULL_SPEED:-0.025}")
+	# FIRE does not converge a load step in 5000 iterations (docs/lammps.md):
+	# its row covers the first BENCH_FIRE_STEPS load steps only
+	fire_steps=${BENCH_FIRE_STEPS:-40}
+	fire_eps=$(awk -v n="$fire_steps" -v s="$steps" -v e="$eps_max" 'BEGIN { print e * n / s }')
 fi
 md_bench=${BENCH_MD_STEPS:-2000}
 repeats=${BENCH_REPEATS:-3}
@@ -216,35 +226,39 @@ md_per=$(var md_per_step) md_steps=$(var md_steps) pull_speed=$(var pull_speed) 
 hold_steps=${BENCH_HOLD_STEPS:-$((hold_loads * md_per))}
 pull_speed=$(awk -v v="$pull_speed" 'BEGIN { printf "%g", v }') dt_md=$(awk -v v="$dt_md" 'BEGIN { printf "%.5g", v }')
 
+lmp_ranks=${BENCH_LMP_RANKS:-$([ "$have_mpi" = 1 ] && echo 2 || echo 1)}
+[ "$lmp_ranks" = 1 ] || [ "$have_mpi" = 1 ] || die "BENCH_LMP_RANKS=$lmp_ranks needs mpirun, which is not on PATH"
 # damped pull, then the hold; repeats if < 30 s
 dwall=() dloop=()
 for r in $(seq "$repeats"); do
 	rm -f "$tmp/lmp/damped.txt"
 	t0=$(now)
-	lmp_run "$tmp/lmp" 1 "log.damped.$r" -in "$hold_in" -var hold_steps "$hold_steps"
+	lmp_run "$tmp/lmp" "$lmp_ranks" "log.damped.$r" -in "$hold_in" -var hold_steps "$hold_steps"
 	t1=$(now)
 	w=$(elapsed "$t0" "$t1")
 	l1=$(loop_time "$tmp/lmp/log.damped.$r" 1) l2=$(loop_time "$tmp/lmp/log.damped.$r" 2)
 	# time to solution: the process's wall time less the hold's loop
 	tts=$(awk -v w="$w" -v h="$l2" 'BEGIN { printf "%.3f", w - h }')
 	dwall+=("$tts") dloop+=("$l1")
-	echo "  LAMMPS damped, 1 rank, run $r: pull loop $l1 s ($(steps_per_s "$tmp/lmp/log.damped.$r" 1) timesteps/s, CPU use $(cpu_use "$tmp/lmp/log.damped.$r" 1)), process $w s of which hold loop $l2 s"
+	echo "  LAMMPS damped, $lmp_ranks rank(s), run $r: pull loop $l1 s ($(steps_per_s "$tmp/lmp/log.damped.$r" 1) timesteps/s, CPU use $(cpu_use "$tmp/lmp/log.damped.$r" 1)), process $w s of which hold loop $l2 s"
 	cp "$tmp/lmp/damped.txt" "$tmp/damped.$r.txt"
 	awk -v x="$tts" 'BEGIN { exit !(x >= 30) }' && break
 done
 ldamp=$(median "${dwall[@]}") ldamp_n=${#dwall[@]}
 
-# FIRE per load step, capped; repeats if < 30 s
+# FIRE per load step, capped, over eps 0 -> fire_eps; repeats if < 30 s
+"$dcone" export-lammps eps_max="$fire_eps" steps="$fire_steps" -o "$tmp/lmpf" >"$tmp/exportf.txt" ||
+	die "dcone export-lammps eps_max=$fire_eps steps=$fire_steps failed"
 fwall=()
 for r in $(seq "$repeats"); do
-	rm -rf "$tmp/lmp/fire.txt" "$tmp/lmp/snapshots"
+	rm -rf "$tmp/lmpf/fire.txt" "$tmp/lmpf/snapshots"
 	t0=$(now)
-	lmp_run "$tmp/lmp" 1 "log.fire.$r" -in in.dcone -var protocol fire -var max_iter "$fire_cap" -var max_eval "$fire_cap"
+	lmp_run "$tmp/lmpf" 1 "log.fire.$r" -in in.dcone -var protocol fire -var max_iter "$fire_cap" -var max_eval "$fire_cap"
 	t1=$(now)
 	fwall+=("$(elapsed "$t0" "$t1")")
-	fconv=$(awk '!/^#/ { n++; c += $11; it += $10; if ($9 > rmax) rmax = $9 } END { printf "%d/%d converged, %d iterations, largest residual %.3g N", c, n, it, rmax }' "$tmp/lmp/fire.txt")
-	echo "  LAMMPS FIRE, 1 rank, cap $fire_cap iterations/step, run $r: ${fwall[-1]} s, $fconv"
-	cp "$tmp/lmp/fire.txt" "$tmp/fire.$r.txt"
+	fconv=$(awk '!/^#/ { n++; c += $11; it += $10; if ($9 > rmax) rmax = $9 } END { printf "%d/%d converged, %d iterations, largest residual %.3g N", c, n, it, rmax }' "$tmp/lmpf/fire.txt")
+	echo "  LAMMPS FIRE, 1 rank, eps 0 -> $fire_eps ($fire_steps load steps), cap $fire_cap iterations/step, run $r: ${fwall[-1]} s, $fconv"
+	cp "$tmp/lmpf/fire.txt" "$tmp/fire.$r.txt"
 	awk -v x="${fwall[-1]}" 'BEGIN { exit !(x >= 30) }' && break
 done
 lfire=$(median "${fwall[@]}") lfire_n=${#fwall[@]}
@@ -262,7 +276,11 @@ at() { # FILE SEP EPSCOL FCOL EPS [MAXSTEPCOL MAXSTEP]
 		END { if (!found) printf "-" }' "$1"
 }
 ep=(); for q in 1 2 3 4; do ep+=("$(awk -v e="$eps_max" -v q=$q 'BEGIN { print e * q / 4 }')"); done
+epf=(); for q in 1 2 3 4; do epf+=("$(awk -v e="$fire_eps" -v q=$q 'BEGIN { print e * q / 4 }')"); done
 dc_csv=$tmp/dcone-1-1/steps.csv
+# dcone's time over FIRE's load steps: the seconds of its steps 1..fire_steps
+dfire=$(awk -F, -v n="$fire_steps" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+	$c["step"] >= 1 && $c["step"] <= n { t += $c["seconds"] } END { printf "%.3f", t }' "$dc_csv")
 # the hold: F at the end of the pull, halfway through the hold, at its end
 f_pull=$(awk -v m="$md_steps" '!/^#/ && $1 == m { printf "%.5g", $5; exit }' "$tmp/damped.1.txt")
 f_half=$(awk -v m="$((md_steps + hold_steps / 2 / md_per * md_per))" '!/^#/ && $1 == m { v = $5 } END { printf "%.5g", v }' "$tmp/damped.1.txt")
@@ -270,13 +288,13 @@ f_hold=$(awk '!/^#/ { v = $5 } END { printf "%.5g", v }' "$tmp/damped.1.txt")
 hold_ms=$(awk -v n="$hold_steps" -v dt="$dt_md" 'BEGIN { printf "%.3g", n * dt }')
 
 # ---- the table -------------------------------------------------------------------------
-row() { printf '| %-58s | %12s | %12s | %10s |\n' "$@"; }
+row() { printf '| %-74s | %12s | %12s | %10s |\n' "$@"; }
 echo
 echo "== results: $variant"
 echo "   machine $(nproc) cores, load average now $(cut -d' ' -f1-3 /proc/loadavg); dcone build $(grep -m1 '^build:' "$tmp/kernels.txt" | cut -c8-)"
 echo
 row "quantity" "dcone" "LAMMPS" "dcone/LMP"
-row "----------------------------------------------------------" "------------" "------------" "----------"
+row "--------------------------------------------------------------------------" "------------" "------------" "----------"
 row "1. throughput, 1 thread / 1 rank [particle-steps/s]" "$kern1" "${lrate[1]}" "$(ratio "$kern1" "${lrate[1]}")"
 if [ -n "${lrate[2]:-}" ]; then
 	row "1. throughput, 2 threads / 2 ranks [particle-steps/s]" "$kern2" "${lrate[2]}" "$(ratio "$kern2" "${lrate[2]}")"
@@ -289,16 +307,17 @@ if [ -n "${lrate[2]:-}" ]; then
 fi
 lbond1=$(awk -v r="${lrate[1]}" -v b="${lbond[1]}" 'BEGIN { if (b > 0) printf "%.4e", r * 100 / b; else print "-" }')
 row "1. LAMMPS Bond section only (bond+angle), 1 rank" "$kern1" "$lbond1" "$(ratio "$kern1" "$lbond1")"
-row "2. time to solution, dcone 1 thread vs LAMMPS damped [s]" "${dtime[1]}" "$ldamp" "$(ratio "${dtime[1]}" "$ldamp")"
-row "2. time to solution, dcone 1 thread vs LAMMPS FIRE [s]" "${dtime[1]}" "$lfire" "$(ratio "${dtime[1]}" "$lfire")"
+row "2. time to solution eps 0 -> $eps_max, dcone 1 thread vs LAMMPS damped ($lmp_ranks rank(s)) [s]" "${dtime[1]}" "$ldamp" "$(ratio "${dtime[1]}" "$ldamp")"
 if [ -n "${dtime[2]:-}" ]; then
-	row "2. time to solution, dcone 2 threads vs LAMMPS damped [s]" "${dtime[2]}" "$ldamp" "$(ratio "${dtime[2]}" "$ldamp")"
-	row "2. time to solution, dcone 2 threads vs LAMMPS FIRE [s]" "${dtime[2]}" "$lfire" "$(ratio "${dtime[2]}" "$lfire")"
+	row "2. time to solution eps 0 -> $eps_max, dcone 2 threads vs LAMMPS damped [s]" "${dtime[2]}" "$ldamp" "$(ratio "${dtime[2]}" "$ldamp")"
 fi
+row "2. eps 0 -> $fire_eps: dcone 1 thread (its steps' seconds) vs LAMMPS FIRE [s]" "$dfire" "$lfire" "$(ratio "$dfire" "$lfire")"
 for e in "${ep[@]}"; do
-	fd=$(at "$dc_csv" , 2 4 "$e") fl=$(at "$tmp/damped.1.txt" ' ' 4 5 "$e" 1 "$md_steps") ff=$(at "$tmp/fire.1.txt" ' ' 3 4 "$e")
-	fc=$(at "$tmp/fire.1.txt" ' ' 3 11 "$e")
+	fd=$(at "$dc_csv" , 2 4 "$e") fl=$(at "$tmp/damped.1.txt" ' ' 4 5 "$e" 1 "$md_steps")
 	row "3. F at eps = $e [N], vs LAMMPS damped" "$fd" "$fl" "$(ratio "$fd" "$fl")"
+done
+for e in "${epf[@]}"; do
+	fd=$(at "$dc_csv" , 2 4 "$e") ff=$(at "$tmp/fire.1.txt" ' ' 3 4 "$e") fc=$(at "$tmp/fire.1.txt" ' ' 3 11 "$e")
 	row "3. F at eps = $e [N], vs LAMMPS FIRE ($([ "$fc" = 1 ] && echo converged || echo NOT converged))" "$fd" "$ff" "$(ratio "$fd" "$ff")"
 done
 echo
@@ -312,7 +331,7 @@ echo "- dcone time to solution: 'OMP_NUM_THREADS=N dcone run eps_max=$eps_max st
 echo "  Newton + CHOLMOD, ftol 1e-8 N; converged steps (incl. step 0): ${dconv[1]} at 1 thread."
 echo "- dcone damped MD: velocity Verlet + viscous damping, the same sheet, contact and auto md_dt/md_damping as the deck;"
 echo "  row 1 of 'dcone run protocol=damped pull_speed=0.2 eps_max=0.005 steps=1' (MD steps / its wall time x atoms), median of $repeats."
-echo "- LAMMPS damped: 1 rank, pull speed $pull_speed mm/ms (m/s), damping gamma = dcone's md_damping, dt $dt_md ms, $md_steps MD steps"
+echo "- LAMMPS damped: $lmp_ranks rank(s), pull speed $pull_speed mm/ms (m/s), damping gamma = dcone's md_damping, dt $dt_md ms, $md_steps MD steps"
 echo "  ($md_per per load step); time = lmp's wall time less the hold's loop (median of $ldamp_n; pull loop alone $(median "${dloop[@]}") s)."
 echo "  Hold: clamp stopped at eps = $eps_max for $hold_steps MD steps ($hold_ms ms, fix viscous on): F $f_pull N at the end of"
 echo "  the pull, $f_half N halfway, $f_hold N at the end: change $(awk -v a="$f_pull" -v b="$f_hold" 'BEGIN { printf "%+.2f %%", 100 * (b - a) / a }') over the hold,"
@@ -321,6 +340,21 @@ echo "- LAMMPS FIRE: 1 rank, min_style fire, ftol 1e-8 N (largest force, dcone's
 echo "  force evaluations per load step, no predictor; converged load steps $fire_c (median of $lfire_n runs)."
 echo "  A load step that did not converge makes its time a lower bound and its force not the equilibrium's."
 echo "- load average at the end: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores: the machine was shared; LAMMPS's 'CPU use' above says how much of a core it got."
+
+echo
+echo "== against the targets of docs/performance.md (figures of this run; nothing is asserted)"
+tgt() { # LABEL VALUE TARGET OP
+	awk -v l="$1" -v v="$2" -v t="$3" -v op="$4" 'BEGIN {
+		if (v == "-" || v == "") m = "not measured"
+		else if (v ~ /^[<>]/) m = "a bound only"
+		else m = ((op == "<=" && v + 0 <= t + 0) || (op == ">=" && v + 0 >= t + 0)) ? "met" : "NOT met"
+		printf "  %-66s %8s  (target %s %s: %s)\n", l, v, op, t, m }'
+}
+tgt "time to solution eps 0 -> $eps_max, dcone 1 thread / LAMMPS damped" "$(ratio "${dtime[1]}" "$ldamp")" 0.05 "<="
+tgt "damped MD per core, dcone 1 thread / LAMMPS 1 rank" "$(ratio "${mdrate[1]}" "${lrate[1]}")" 3 ">="
+tgt "force kernel, dcone 1 thread / LAMMPS 1 rank (whole MD step)" "$(ratio "$kern1" "${lrate[1]}")" 3 ">="
+tgt "force kernel, 2 threads / 1 thread" "$(ratio "$kern2" "$kern1")" 1.7 ">="
+tgt "damped MD, 2 threads / 1 thread" "$(ratio "${mdrate[2]:-}" "${mdrate[1]}")" 1.7 ">="
 
 # ---- 4. scaling with the size of the sheet (no LAMMPS) ---------------------------
 DCONE_BUILD_DIR=$build bash "$src/scripts/bench_scaling.sh"

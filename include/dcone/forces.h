@@ -8,9 +8,16 @@
 #include "dcone/hessian.h"
 #include "dcone/sheet.h"
 
+/* The *_range kernels work in blocks of this many terms (forces.c files). */
+enum { DC_TERM_BLOCK = 64 };
+
 /* ---- stretching: E = k sum (q - q0)^2 ---------------------------------- */
 double dc_stretch_compute(const struct dc_bonds *b, const double *restrict x,
                           double *restrict f);
+/* The bonds [lo, hi) of b's storage order only (dc_model_eval gives each
+ * thread a range and its own f). */
+double dc_stretch_range(const struct dc_bonds *b, int lo, int hi,
+                        const double *restrict x, double *restrict f);
 /* One bond, d = x_i - x_j: returns k (|d| - q0)^2, sets g = dE/dx_i. */
 double dc_stretch_single(double k, double q0, const double d[3], double g[3]);
 void dc_stretch_hessian(const struct dc_bonds *b, const double *x,
@@ -22,6 +29,9 @@ void dc_stretch_per_particle(const struct dc_bonds *b, const double *x, double *
 /* ---- bending: E = kb sum (1 + cos theta) ------------------------------- */
 double dc_bend_compute(const struct dc_triplets *t, const double *restrict x,
                        double *restrict f);
+/* The triplets [lo, hi) only. */
+double dc_bend_range(const struct dc_triplets *t, int lo, int hi,
+                     const double *restrict x, double *restrict f);
 /* One triplet, a = x_i - x_j, b = x_k - x_j: returns kb (1 + cos theta),
  * sets ga = dE/da, gb = dE/db (so dE/dx_j = -ga - gb). */
 double dc_bend_single(double kb, const double a[3], const double b[3],
@@ -57,6 +67,9 @@ struct dc_ring {
  * largest penetration [mm].  f may be NULL: energy only. */
 double dc_ring_compute(const struct dc_ring *r, int n, const double *restrict x,
                        double *restrict f, int *n_contact, double *max_pen);
+/* The particles [lo, hi) only (counts and penetration of those). */
+double dc_ring_range(const struct dc_ring *r, int lo, int hi, const double *restrict x,
+                     double *restrict f, int *n_contact, double *max_pen);
 /* One particle: returns its contact energy, adds -dE/dp into fp. */
 double dc_ring_single(const struct dc_ring *r, const double p[3], double fp[3]);
 void dc_ring_hessian(const struct dc_ring *r, int n, const double *x,

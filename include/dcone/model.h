@@ -25,7 +25,22 @@ struct dc_model {
 	const double *f_ext;            /* NULL or 3n external forces [N] */
 	const unsigned char *fixed;     /* n: constrained particles */
 	int nthreads;                   /* 0: OpenMP default */
+	/* Forces on more than one thread: each thread but the first adds its
+	 * share of the terms into its own 3n array of fbuf, summed into f at
+	 * the end (dc_model_threads_init allocates them; NULL: one thread). */
+	double *fbuf;
+	int nbuf;                       /* number of 3n arrays in fbuf */
 };
+
+/* Allocates the per-thread force arrays for m->nthreads threads (0: as many
+ * as OpenMP would use); none for one thread or without OpenMP.  Forces on
+ * T threads are reproducible for the same T and equal to the one-thread
+ * forces to round-off (another order of summation). */
+int dc_model_threads_init(struct dc_model *m, char *err);
+void dc_model_threads_free(struct dc_model *m);
+/* The number of threads dc_model_eval uses for forces (1 below
+ * DC_PAR_MIN_EVAL terms or without per-thread arrays). */
+int dc_model_eval_threads(const struct dc_model *m);
 
 /* Energy, and forces f = -dE/dx into f (zeroed first, all particles,
  * including constrained ones, so reactions can be read off).  f may be NULL

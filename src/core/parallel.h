@@ -1,14 +1,26 @@
-/* Threading policy, in one place.  The kernels parallelise a loop over the
- * terms of one colour (no two terms of a colour share a particle, so the
- * scatter of forces and Hessian blocks has no races) only when it has at
- * least DC_PAR_MIN terms: below that the fork/join and barrier of an
- * OpenMP region cost more than the loop (measured: ~1,500 bonds per colour
- * on the default 5,800-particle sheet run faster on one thread, and far
- * faster when the other core is busy). */
+/* Threading policy, in one place.
+ *
+ * Forces (dc_model_eval): on T > 1 threads each thread takes a contiguous
+ * share of the bonds, of the triplets and of the particles into its own
+ * force array, and the arrays are summed at the end: one parallel region and
+ * one barrier per evaluation, whatever the number of colours.  Below
+ * DC_PAR_MIN_EVAL terms the evaluation stays on one thread.
+ *
+ * Hessians (the *_hessian kernels): a loop over the terms of one colour (no
+ * two terms of a colour share a particle, so the scatter of Hessian blocks
+ * has no races) runs in parallel only when it has at least DC_PAR_MIN
+ * terms: below that the fork/join and barrier of an OpenMP region cost more
+ * than the loop (measured: ~1,500 bonds per colour on the default
+ * 5,800-particle sheet run faster on one thread, and far faster when the
+ * other core is busy). */
 #ifndef DCONE_PARALLEL_H
 #define DCONE_PARALLEL_H
 
-enum { DC_PAR_MIN = 4096 };
+enum {
+	DC_PAR_MIN = 4096,
+	DC_PAR_MIN_EVAL = 2048,
+	DC_MAX_THREADS = 64   /* forces use at most this many threads */
+};
 
 /* CHOLMOD 3 (SuiteSparse 5.12, as Debian ships it) opens the OpenMP regions
  * of its supernodal factorization with num_threads(CHOLMOD_OMP_NUM_THREADS),
@@ -22,6 +34,14 @@ enum { DC_PAR_MIN = 4096 };
  * alone (max-active-levels 0: no region is active) and returns what
  * dc_par_serial_end restores; with more threads it changes nothing (CHOLMOD
  * then uses its 4). */
+/* A function whose loops must stay scalar (GCC's optimize attribute; other
+ * compilers decide for themselves). */
+#if defined(__GNUC__) && !defined(__clang__)
+#define DC_NO_VECTORIZE __attribute__((noinline, optimize("no-tree-vectorize")))
+#else
+#define DC_NO_VECTORIZE
+#endif
+
 #ifdef _OPENMP
 #include <omp.h>
 static inline int dc_par_serial_begin(int nthreads)

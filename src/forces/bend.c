@@ -11,42 +11,87 @@ static inline double dot3(const double *a, const double *b)
 	return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
+/* With rA2 = 1/|a|^2, rB2 = 1/|b|^2 and rAB = 1/(|a||b|) = sqrt(rA2 rB2):
+ * cos = (a.b) rAB, dcos/da = b rAB - cos a rA2, dcos/db = a rAB - cos b rB2
+ * (two divisions and one square root per triplet). */
 double dc_bend_single(double kb, const double a[3], const double b[3],
                       double ga[3], double gb[3])
 {
-	double A2 = dot3(a, a), B2 = dot3(b, b);
-	double AB = sqrt(A2 * B2);
-	double c = dot3(a, b) / AB;
+	const double rA2 = 1.0 / dot3(a, a), rB2 = 1.0 / dot3(b, b);
+	const double rAB = sqrt(rA2 * rB2);
+	const double c = dot3(a, b) * rAB;
+	const double kab = kb * rAB, kca = kb * c * rA2, kcb = kb * c * rB2;
 	for (int m = 0; m < 3; m++) {
-		ga[m] = kb * (b[m] / AB - c * a[m] / A2);
-		gb[m] = kb * (a[m] / AB - c * b[m] / B2);
+		ga[m] = kab * b[m] - kca * a[m];
+		gb[m] = kab * a[m] - kcb * b[m];
 	}
 	return kb * (1.0 + c);
+}
+
+/* a = x_i - x_j, b = x_k - x_j of nb triplets, by component.  Scalar
+ * loads: vector gathers (which -march=native would use here) are slower
+ * when x does not fit in the cache (measured on a 1e6-particle sheet). */
+DC_NO_VECTORIZE static void gather_ab(const int *ijk, int nb, const double *restrict x,
+                                      double a[3][DC_TERM_BLOCK],
+                                      double b[3][DC_TERM_BLOCK])
+{
+	for (int u = 0; u < nb; u++) {
+		const int i = ijk[3 * u], j = ijk[3 * u + 1], k = ijk[3 * u + 2];
+		for (int m = 0; m < 3; m++) {
+			a[m][u] = x[3 * i + m] - x[3 * j + m];
+			b[m][u] = x[3 * k + m] - x[3 * j + m];
+		}
+	}
+}
+
+/* The triplets in blocks of DC_TERM_BLOCK: gather a and b into arrays by
+ * component, compute the gradients in a loop without branches or calls
+ * (which the compiler vectorizes), scatter.  Every element is computed with
+ * the same operations as dc_bend_single and the energies are summed in
+ * term order, so the result is dc_bend_single's, term by term. */
+double dc_bend_range(const struct dc_triplets *t, int lo, int hi,
+                     const double *restrict x, double *restrict f)
+{
+	const double kb = t->k;
+	double E = 0.0;
+	for (int q0 = lo; q0 < hi; q0 += DC_TERM_BLOCK) {
+		const int nb = hi - q0 < DC_TERM_BLOCK ? hi - q0 : DC_TERM_BLOCK;
+		const int *ijk = t->ijk + 3 * (size_t)q0;
+		double a[3][DC_TERM_BLOCK], b[3][DC_TERM_BLOCK];
+		double ga[3][DC_TERM_BLOCK], gb[3][DC_TERM_BLOCK], eb[DC_TERM_BLOCK];
+		gather_ab(ijk, nb, x, a, b);
+		for (int u = 0; u < nb; u++) {
+			const double rA2 = 1.0 / (a[0][u] * a[0][u] + a[1][u] * a[1][u]
+			                          + a[2][u] * a[2][u]);
+			const double rB2 = 1.0 / (b[0][u] * b[0][u] + b[1][u] * b[1][u]
+			                          + b[2][u] * b[2][u]);
+			const double rAB = sqrt(rA2 * rB2);
+			const double c = (a[0][u] * b[0][u] + a[1][u] * b[1][u]
+			                  + a[2][u] * b[2][u]) * rAB;
+			const double kab = kb * rAB, kca = kb * c * rA2, kcb = kb * c * rB2;
+			for (int m = 0; m < 3; m++) {
+				ga[m][u] = kab * b[m][u] - kca * a[m][u];
+				gb[m][u] = kab * a[m][u] - kcb * b[m][u];
+			}
+			eb[u] = kb * (1.0 + c);
+		}
+		for (int u = 0; u < nb; u++) {
+			const int i = ijk[3 * u], j = ijk[3 * u + 1], k = ijk[3 * u + 2];
+			E += eb[u];
+			for (int m = 0; m < 3; m++) {
+				f[3 * i + m] -= ga[m][u];
+				f[3 * k + m] -= gb[m][u];
+				f[3 * j + m] += ga[m][u] + gb[m][u];
+			}
+		}
+	}
+	return E;
 }
 
 double dc_bend_compute(const struct dc_triplets *t, const double *restrict x,
                        double *restrict f)
 {
-	double E = 0.0;
-	for (int c = 0; c < t->ncolor; c++) {
-		const int lo = t->color_start[c], hi = t->color_start[c + 1];
-#pragma omp parallel for schedule(static) reduction(+ : E) if (hi - lo >= DC_PAR_MIN)
-		for (int q = lo; q < hi; q++) {
-			const int i = t->ijk[3 * q], j = t->ijk[3 * q + 1], k = t->ijk[3 * q + 2];
-			double a[3], b[3], ga[3], gb[3];
-			for (int m = 0; m < 3; m++) {
-				a[m] = x[3 * i + m] - x[3 * j + m];
-				b[m] = x[3 * k + m] - x[3 * j + m];
-			}
-			E += dc_bend_single(t->k, a, b, ga, gb);
-			for (int m = 0; m < 3; m++) {
-				f[3 * i + m] -= ga[m];
-				f[3 * k + m] -= gb[m];
-				f[3 * j + m] += ga[m] + gb[m];
-			}
-		}
-	}
-	return E;
+	return dc_bend_range(t, 0, t->n, x, f);
 }
 
 /* Second derivatives of kb cos(theta) with respect to a and b:

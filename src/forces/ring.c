@@ -40,14 +40,23 @@ static inline double contact_law(const struct dc_ring *r, double delta,
 }
 
 /* Geometry of one particle: s = in-plane radius, u = s - R_t, w = z - z_t,
- * dist = sqrt(u^2 + w^2).  Returns 0 if out of reach. */
+ * dist = sqrt(u^2 + w^2).  Returns 0 if out of reach.  Most particles are
+ * far from the ring: they are turned away on z and on s^2 before any square
+ * root, by bounds widened by 1e-12 so that the exact tests below decide
+ * every case near the edge (the result is that of the exact tests alone). */
 static inline int ring_geom(const struct dc_ring *r, const double p[3], double *s,
                             double *u, double *w, double *dist)
 {
-	*s = sqrt(p[0] * p[0] + p[1] * p[1]);
-	*u = *s - r->R_t;
 	*w = p[2] - r->z_t;
-	if (fabs(*u) >= r->reach || fabs(*w) >= r->reach)
+	if (fabs(*w) >= r->reach)
+		return 0;
+	const double s2 = p[0] * p[0] + p[1] * p[1];
+	const double lo = r->R_t - r->reach, hi = r->R_t + r->reach;
+	if ((lo > 0.0 && s2 < lo * lo * (1.0 - 1e-12)) || s2 > hi * hi * (1.0 + 1e-12))
+		return 0;
+	*s = sqrt(s2);
+	*u = *s - r->R_t;
+	if (fabs(*u) >= r->reach)
 		return 0;
 	*dist = sqrt(*u * *u + *w * *w);
 	return *dist < r->reach && *s > 0.0;
@@ -68,13 +77,12 @@ double dc_ring_single(const struct dc_ring *r, const double p[3], double fp[3])
 	return E;
 }
 
-double dc_ring_compute(const struct dc_ring *r, int n, const double *restrict x,
-                       double *restrict f, int *n_contact, double *max_pen)
+double dc_ring_range(const struct dc_ring *r, int lo, int hi, const double *restrict x,
+                     double *restrict f, int *n_contact, double *max_pen)
 {
 	double E = 0.0, pen = 0.0;
 	int nc = 0;
-#pragma omp parallel for schedule(static) reduction(+ : E, nc) reduction(max : pen) if (n >= DC_PAR_MIN)
-	for (int i = 0; i < n; i++) {
+	for (int i = lo; i < hi; i++) {
 		double s, u, w, dist;
 		if (!ring_geom(r, x + 3 * i, &s, &u, &w, &dist))
 			continue;
@@ -96,6 +104,12 @@ double dc_ring_compute(const struct dc_ring *r, int n, const double *restrict x,
 	if (max_pen)
 		*max_pen = pen;
 	return E;
+}
+
+double dc_ring_compute(const struct dc_ring *r, int n, const double *restrict x,
+                       double *restrict f, int *n_contact, double *max_pen)
+{
+	return dc_ring_range(r, 0, n, x, f, n_contact, max_pen);
 }
 
 /* E = phi(reach - dist(s(x, y), z)).  With n = grad dist,

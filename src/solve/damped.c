@@ -2,7 +2,9 @@
  * viscous, over flat arrays (minimize.h).  The viscous force uses the
  * velocity at the half step, where LAMMPS's post_force sees it; the force
  * array therefore carries that term from one step into the next, and the
- * state of a run is (x, v, f), not (x, v). */
+ * state of a run is (x, v, f), not (x, v).  The updates run on the threads
+ * the forces use (dc_model_eval_threads); each particle's update is the
+ * same whatever the threads. */
 #include <math.h>
 #include <stdio.h>
 
@@ -47,9 +49,11 @@ int dc_md_run(const struct dc_model *m, const struct dc_md_opts *o, long nsteps,
 	struct dc_energy e = { 0 };
 	int rc;
 
+	const int T = dc_model_eval_threads(m);
 	for (long j = 1; j <= nsteps; j++) {
 		const double z = j == nsteps ? z_to
 		               : z_from + (z_to - z_from) * ((double)j / (double)nsteps);
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
 		for (int i = 0; i < n; i++) {
 			double *xi = x + 3 * i;
 			if (fixed && fixed[i]) {
@@ -66,16 +70,20 @@ int dc_md_run(const struct dc_model *m, const struct dc_md_opts *o, long nsteps,
 		rc = dc_model_eval(m, x, f, &e);
 		if (rc != DC_OK)
 			return rc;
-		const int last = j == nsteps;
+		if (j == nsteps)
+			for (int i = 0; i < n; i++) {
+				if (fixed && fixed[i])
+					continue;
+				const double *fi = f + 3 * i;
+				double a = fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
+				fmax2 = a > fmax2 || isnan(a) ? a : fmax2;
+			}
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
 		for (int i = 0; i < n; i++) {
 			if (fixed && fixed[i])
 				continue;
 			double *vi = v + 3 * i;
 			double *fi = f + 3 * i;
-			if (last) {
-				double a = fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
-				fmax2 = a > fmax2 || isnan(a) ? a : fmax2;
-			}
 			for (int c = 0; c < 3; c++) {
 				fi[c] -= gm * vi[c];
 				vi[c] += h * fi[c];

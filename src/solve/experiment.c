@@ -134,6 +134,12 @@ int dc_experiment_create(struct dc_experiment **exp, const struct dc_params *p, 
 	ex->model.ring = &ex->ring;
 	ex->model.fixed = ex->sheet.clamped;
 	ex->model.nthreads = p->threads;
+	rc = dc_model_threads_init(&ex->model, err);
+	if (rc != DC_OK) {
+		dc_sheet_free(&ex->sheet);
+		free(ex);
+		return rc;
+	}
 	const size_t n3 = 3 * (size_t)ex->sheet.n;
 	ex->x = malloc(n3 * sizeof *ex->x);
 	ex->x_prev = malloc(n3 * sizeof *ex->x_prev);
@@ -200,6 +206,7 @@ void dc_experiment_destroy(struct dc_experiment *ex)
 	dc_newton_destroy(ex->probe);
 	free(ex->x_lo);
 	free(ex->x_probe);
+	dc_model_threads_free(&ex->model);
 	dc_sheet_free(&ex->sheet);
 	free(ex->x);
 	free(ex->x_prev);

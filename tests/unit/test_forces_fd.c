@@ -26,6 +26,7 @@
 #include <omp.h>
 #endif
 
+#include "core/parallel.h"
 #include "dcone/model.h"
 #include "fdbound.h"
 #include "testutil.h"
@@ -111,9 +112,9 @@ static struct term make_term(enum term_kind kind, int conf)
  * annulus about 1.7 q0 wide are in reach, with penetrations from 0 up to
  * about 0.7 reach (the b2 bending term tilts the sheet under the ring by
  * about +-0.4 q0 around it, and the noise adds +-0.2 q0). */
-static void place_ring(struct dc_ring *r, const double *x, int n)
+static void place_ring(struct dc_ring *r, const double *x, int n, double R_p)
 {
-	r->R_t = 0.8 * R_P;
+	r->R_t = 0.8 * R_p;
 	r->reach = 1.0 * Q0;
 	r->k = 3.0;
 	double zs = 0.0;
@@ -137,7 +138,7 @@ static int setup(void **state)
 		if (!fx.x[c])
 			return -1;
 		tu_random_deform(fx.s.x0, fx.s.n, AMP * Q0, &rng, fx.x[c]);
-		place_ring(&fx.ring[c], fx.x[c], fx.s.n);
+		place_ring(&fx.ring[c], fx.x[c], fx.s.n, R_P);
 	}
 	return 0;
 }
@@ -253,9 +254,9 @@ static void check_forces(const struct term *T, int conf, double *maxerr, double 
 	free(scr);
 }
 
-/* One thread: the forces with 2 threads are bitwise those with 1
- * (test_model_threads), and 2 x 3n evaluations with a parallel region per
- * colour each are slow on an oversubscribed machine. */
+/* One thread: the forces on 2 threads equal those on 1 to the summation
+ * bound (test_model_threads), and this test's kernels are the *_compute
+ * functions, which run on the calling thread. */
 static void test_forces(void **state)
 {
 	const enum term_kind kind = (enum term_kind)(intptr_t)*state;
@@ -403,55 +404,153 @@ static void test_hessian(void **state)
 	dc_hess_free(&H);
 }
 
+/* Sum over the terms of |contribution| to each force component (the scale
+ * of its round-off), from the single-term functions. */
+static void abs_contributions(const struct dc_sheet *s, const struct dc_ring *r,
+                              const double *x, double *fa)
+{
+	memset(fa, 0, 3 * (size_t)s->n * sizeof *fa);
+	for (int t = 0; t < s->bonds.n; t++) {
+		const int i = s->bonds.ij[2 * t], j = s->bonds.ij[2 * t + 1];
+		double d[3], g[3];
+		for (int a = 0; a < 3; a++)
+			d[a] = x[3 * i + a] - x[3 * j + a];
+		dc_stretch_single(s->bonds.k, s->bonds.q0, d, g);
+		for (int a = 0; a < 3; a++) {
+			fa[3 * i + a] += fabs(g[a]);
+			fa[3 * j + a] += fabs(g[a]);
+		}
+	}
+	for (int t = 0; t < s->trip.n; t++) {
+		const int *q = s->trip.ijk + 3 * t;
+		double a[3], b[3], ga[3], gb[3];
+		for (int m = 0; m < 3; m++) {
+			a[m] = x[3 * q[0] + m] - x[3 * q[1] + m];
+			b[m] = x[3 * q[2] + m] - x[3 * q[1] + m];
+		}
+		dc_bend_single(s->trip.k, a, b, ga, gb);
+		for (int m = 0; m < 3; m++) {
+			fa[3 * q[0] + m] += fabs(ga[m]);
+			fa[3 * q[2] + m] += fabs(gb[m]);
+			fa[3 * q[1] + m] += fabs(ga[m]) + fabs(gb[m]);
+		}
+	}
+	for (int i = 0; i < s->n; i++) {
+		double fp[3] = { 0, 0, 0 };
+		dc_ring_single(r, x + 3 * i, fp);
+		for (int a = 0; a < 3; a++)
+			fa[3 * i + a] += fabs(fp[a]);
+	}
+}
+
+/* Share of the terms in colours of at least DC_PAR_MIN terms. */
+static double big_colour_share(int ncolor, const int *start)
+{
+	int big = 0;
+	for (int c = 0; c < ncolor; c++)
+		if (start[c + 1] - start[c] >= DC_PAR_MIN)
+			big += start[c + 1] - start[c];
+	return (double)big / start[ncolor];
+}
+
 /* The whole model (stretch + bend + ring) through dc_model_eval and
- * dc_model_hessian with model.nthreads = 2 and 1: forces and Hessian bitwise
- * equal for the same reason as above (the forces too: within a colour each
- * particle receives at most one contribution); the energies are summed by
- * OpenMP reductions, whose order depends on the threads, so they agree
- * within the summation bound (n - 1) eps sum|E_t| each. */
+ * dc_model_hessian on 2 threads and on 1, on a sheet large enough for both
+ * threaded paths to run: R_p = 90 q0 (about 29,000 particles), where the
+ * colours of at least DC_PAR_MIN terms hold over 90 % of the bonds and of
+ * the triplets (the Hessian's colour loops run in parallel there; the
+ * greedy colouring leaves a few small colours at the end) and the model has
+ * far more than DC_PAR_MIN_EVAL terms (the forces take the per-thread
+ * arrays).
+ * - Hessian: bitwise equal, for the colour argument of test_hessian.
+ * - Forces: on 2 threads each component is the same contributions (the
+ *   same code on the same inputs) summed in another order: the second
+ *   thread's share into its own array, added at the end.  So the two differ
+ *   by at most 2 (m - 1) eps sum|contributions| (Higham, Accuracy and
+ *   Stability, 4.2), m <= 16 contributions per component (6 bonds, 9
+ *   triplets, the ring).
+ * - Energies: per-thread sums added in thread order: within the summation
+ *   bound 2 (nterms - 1) eps sum|E_t|.  Contact count and penetration are
+ *   a count and a maximum: equal. */
 static void test_model_threads(void **state)
 {
 	(void)state;
-	const int n = fx.s.n;
+	const double R_big = 90.0;
+	struct dc_sheet s;
+	tu_sheet_build(&s, R_big, Q0, R_C, E_MOD, THICK);
+	assert_true(big_colour_share(s.bonds.ncolor, s.bonds.color_start) > 0.9);
+	assert_true(big_colour_share(s.trip.ncolor, s.trip.color_start) > 0.9);
+	assert_true(s.bonds.n + s.trip.n > 10 * DC_PAR_MIN_EVAL);
+	const int n = s.n;
 	char err[DC_ERRLEN];
 	struct dc_hess H;
-	assert_int_equal(dc_hess_build(&H, &fx.s, fx.s.clamped, err), DC_OK);
+	assert_int_equal(dc_hess_build(&H, &s, s.clamped, err), DC_OK);
+	double *x = malloc(3 * (size_t)n * sizeof *x);
 	double *f1 = malloc(3 * (size_t)n * sizeof *f1);
 	double *f2 = malloc(3 * (size_t)n * sizeof *f2);
+	double *fa = malloc(3 * (size_t)n * sizeof *fa);
 	double *v2 = malloc((size_t)H.nnz * sizeof *v2);
+	assert_non_null(x);
 	assert_non_null(f1);
 	assert_non_null(f2);
+	assert_non_null(fa);
 	assert_non_null(v2);
 #ifdef _OPENMP
 	const int saved = omp_get_max_threads();
 #endif
 	for (int c = 0; c < NCONF; c++) {
-		struct dc_ring ring = fx.ring[c];
+		struct tu_rng rng;
+		tu_rng_seed(&rng, SEEDS[c]);
+		tu_random_deform(s.x0, n, AMP * Q0, &rng, x);
+		struct dc_ring ring;
+		place_ring(&ring, x, n, R_big);
 		ring.law = DC_CONTACT_HERTZ;
-		struct dc_model m = { .sheet = &fx.s, .ring = &ring, .f_ext = NULL,
-		                      .fixed = fx.s.clamped, .nthreads = 2 };
+		struct dc_model m = { .sheet = &s, .ring = &ring, .f_ext = NULL,
+		                      .fixed = s.clamped, .nthreads = 2 };
+		assert_int_equal(dc_model_threads_init(&m, err), DC_OK);
+#ifdef _OPENMP
+		assert_int_equal(m.nbuf, 1);
+#endif
 		struct dc_energy e2, e1;
-		assert_int_equal(dc_model_eval(&m, fx.x[c], f2, &e2), DC_OK);
-		assert_int_equal(dc_model_hessian(&m, fx.x[c], &H), DC_OK);
+		assert_int_equal(dc_model_eval(&m, x, f2, &e2), DC_OK);
+		assert_int_equal(dc_model_hessian(&m, x, &H), DC_OK);
 		memcpy(v2, H.val, (size_t)H.nnz * sizeof *v2);
 		m.nthreads = 1;
-		assert_int_equal(dc_model_eval(&m, fx.x[c], f1, &e1), DC_OK);
-		assert_int_equal(dc_model_hessian(&m, fx.x[c], &H), DC_OK);
-		assert_memory_equal(f1, f2, 3 * (size_t)n * sizeof *f1);
+		assert_int_equal(dc_model_eval(&m, x, f1, &e1), DC_OK);
+		assert_int_equal(dc_model_hessian(&m, x, &H), DC_OK);
+		dc_model_threads_free(&m);
 		assert_memory_equal(v2, H.val, (size_t)H.nnz * sizeof *v2);
-		const double nt = fx.s.bonds.n + fx.s.trip.n + n;
+		abs_contributions(&s, &ring, x, fa);
+		double worst = 0.0;
+		for (int k = 0; k < 3 * n; k++) {
+			const double tol = 2.0 * 15.0 * TU_EPS * fa[k];
+			const double d = fabs(f2[k] - f1[k]);
+			if (!(d <= tol))
+				fail_msg("conf %d: force component %d (particle %d) %.17g on 2 "
+				         "threads, %.17g on 1: |difference| %.3g exceeds the "
+				         "summation bound %.3g", c, k, k / 3, f2[k], f1[k], d, tol);
+			if (tol > 0)
+				worst = fmax(worst, d / tol);
+		}
+		const double nt = s.bonds.n + s.trip.n + n;
 		assert_true(fabs(e1.total - e2.total)
 		            <= 2.0 * nt * TU_EPS * (e1.stretch + e1.bend + e1.contact));
+		assert_true(e1.n_contact > 0);
 		assert_int_equal(e1.n_contact, e2.n_contact);
 		assert_true(e1.max_pen == e2.max_pen);
+		print_message("model on 2 and 1 threads, %d particles, conf %d: Hessians "
+		              "bitwise equal, forces within %.3g of the summation bound, "
+		              "%d contacts\n", n, c, worst, e1.n_contact);
 	}
 #ifdef _OPENMP
 	omp_set_num_threads(saved);
 #endif
+	free(x);
 	free(f1);
 	free(f2);
+	free(fa);
 	free(v2);
 	dc_hess_free(&H);
+	dc_sheet_free(&s);
 }
 
 /* ---- (c) single vs bulk ------------------------------------------------- */
