@@ -380,7 +380,11 @@ static void test_hessian(void **state)
 		 * number of threads, each contribution computed by the same code
 		 * from the same inputs (ISO C mode: no FMA contraction), so the two
 		 * Hessians must be bitwise equal.  The ring kernel writes only the
-		 * diagonal block of its own particle. */
+		 * diagonal block of its own particle.  (On this 127-particle sheet
+		 * every colour is below DC_PAR_MIN, so both runs are serial;
+		 * test_model_threads checks on a sheet where the colour loops run
+		 * in parallel that they give this same, finite-difference checked,
+		 * Hessian bit for bit.) */
 		struct hess_stats st2 = { 0 }, st1 = { 0 };
 		set_threads(2);
 		check_hessian(&T, c, &H, &st2);
