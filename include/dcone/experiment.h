@@ -120,6 +120,12 @@ struct dc_step {
 	/* not in steps.csv (they differ between runs): */
 	int factorizations;    /* Newton numeric factorizations */
 	int n_reused;          /* Newton iterations on an earlier factorization */
+	int n_tracked;         /* Newton: particles the predictor kept on the
+	                          ring (solve/ring_track.h) */
+	int redone;            /* Newton: 1 if the step did not converge on
+	                          the branch from the tracked predictor and was
+	                          done again from the plain secant (iterations
+	                          and times include both) */
 	double correction;     /* largest distance of a free particle from the
 	                          step's initial guess [mm] */
 	int snap;              /* 1: correction > DC_SNAP_CORRECTION dd: the

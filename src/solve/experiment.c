@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "dcone/experiment.h"
+#include "solve/ring_track.h"
 
 struct dc_experiment {
 	struct dc_params p;
@@ -231,11 +232,15 @@ static void add_noise(const struct dc_experiment *ex, double *x)
 /* Initial guess for step k at clamp height d, also kept in x_pred.  After
  * step 1 it is the secant through the last two equilibria, x + s (x -
  * x_prev); dc_experiment_next sets x_prev = x after a snap, so that the
- * step after one starts from its equilibrium (only the clamp moved). */
-static void predict(struct dc_experiment *ex, int k, double d)
+ * step after one starts from its equilibrium (only the clamp moved).  With
+ * track, a particle in contact with the ring in x keeps its penetration
+ * (solve/ring_track.h): the secant would lift it off the lip.  Returns the
+ * number of particles track moved. */
+static int predict(struct dc_experiment *ex, int k, double d, int track)
 {
 	const int n = ex->sheet.n;
 	const struct dc_params *p = &ex->p;
+	int moved = 0;
 	if (k == 1) {
 		/* from the flat sheet: a cone from the clamp edge to the ring */
 		for (int i = 0; i < n; i++) {
@@ -249,11 +254,21 @@ static void predict(struct dc_experiment *ex, int k, double d)
 		double s = (d - ex->d) / (ex->d - ex->d_prev);
 		for (int i = 0; i < 3 * n; i++)
 			ex->x_try[i] = ex->x[i] + s * (ex->x[i] - ex->x_prev[i]);
+		double dist, dist_t;
+		for (int i = 0; track && i < n; i++)
+			if (!ex->sheet.clamped[i] &&
+			    dc_ring_track_normal(&ex->ring, ex->x + 3 * i, &dist, NULL) &&
+			    !(dc_ring_track_normal(&ex->ring, ex->x_try + 3 * i, &dist_t, NULL) &&
+			      dist_t == dist)) {
+				dc_ring_track_place(&ex->ring, ex->x_try + 3 * i, dist);
+				moved++;
+			}
 	}
 	for (int i = 0; i < n; i++)
 		if (ex->sheet.clamped[i])
 			place(ex, i, d, ex->x_try + 3 * i);
 	memcpy(ex->x_pred, ex->x_try, 3 * (size_t)n * sizeof *ex->x_pred);
+	return moved;
 }
 
 /* Largest distance of a free particle of x from the predictor [mm]. */
@@ -285,6 +300,28 @@ static struct dc_newton_opts newton_opts(const struct dc_params *p)
 /* Iterations a probe of the bisection may take: a step on the branch takes
  * 4-16 on the default experiment, one across a snap 20-60. */
 enum { PROBE_MAX_ITER = 20 };
+
+/* Iterations Newton may take from the tracked predictor (predict) before
+ * the step is done again from the plain secant: a step on the branch takes
+ * 3-11 from it on the default experiment. */
+enum { TRACK_MAX_ITER = 20 };
+
+/* Adds the cost of the minimization a into r. */
+static void add_cost(struct dc_min_result *r, const struct dc_min_result *a)
+{
+	r->iterations += a->iterations;
+	r->n_shifted += a->n_shifted;
+	r->n_negcurv += a->n_negcurv;
+	r->factorizations += a->factorizations;
+	r->n_reused += a->n_reused;
+	r->t.eval += a->t.eval;
+	r->t.hessian += a->t.hessian;
+	r->t.factor += a->t.factor;
+	r->t.solve += a->t.solve;
+	r->t.n_eval += a->t.n_eval;
+	r->t.n_hessian += a->t.n_hessian;
+	r->t.n_solve += a->t.n_solve;
+}
 
 /* Where the branch of the equilibrium x_lo at clamp height d_lo (stable)
  * stops being found before d_hi, where the step snapped: unstable_bisect
@@ -446,12 +483,30 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 		/* the flat sheet is an exact equilibrium (zero energy, zero force) */
 		memcpy(ex->x_try, ex->x, 3 * (size_t)n * sizeof *ex->x);
 	} else {
-		predict(ex, k, d);
 		int rc;
 		if (ex->newton) {
+			/* From the predictor with the contacts tracked; a step that
+			 * does not converge quickly from it to a stable equilibrium
+			 * on the branch (a snap) is done again from the plain secant,
+			 * so that where a snap lands does not depend on the tracking */
 			struct dc_newton_opts o = newton_opts(p);
+			st->n_tracked = predict(ex, k, d, 1);
+			int tracked = st->n_tracked > 0;
+			if (tracked && o.max_iter > TRACK_MAX_ITER)
+				o.max_iter = TRACK_MAX_ITER;
 			rc = dc_newton_minimize(ex->newton, &ex->model, ex->x_try, &o, &r, err);
+			if (rc == DC_OK && tracked &&
+			    !(r.outcome == DC_MIN_CONVERGED && r.stable == 1 &&
+			      !(correction(ex, ex->x_try) > DC_SNAP_CORRECTION * fabs(d - ex->d)))) {
+				struct dc_min_result r1 = r;
+				predict(ex, k, d, 0);
+				o = newton_opts(p);
+				rc = dc_newton_minimize(ex->newton, &ex->model, ex->x_try, &o, &r, err);
+				add_cost(&r, &r1);
+				st->redone = 1;
+			}
 		} else {
+			predict(ex, k, d, 0);
 			struct dc_fire_opts o;
 			dc_fire_defaults(&o);
 			o.ftol = p->ftol;

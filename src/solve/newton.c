@@ -18,6 +18,7 @@
 
 #include "core/parallel.h"
 #include "dcone/minimize.h"
+#include "solve/ring_track.h"
 
 struct dc_newton {
 	struct dc_hess H;
@@ -266,14 +267,25 @@ static void gather(const struct dc_hess *H, const double *f, double *v)
 			v[3 * q + a] = f[3 * H->part[q] + a];
 }
 
-/* xt = x + alpha p on the free particles. */
-static void trial(const struct dc_hess *H, int n, const double *x, const double *p,
-                  double alpha, double *xt)
+/* xt = x + alpha p on the free particles; a particle in contact with the
+ * ring at x moves over the lip instead (solve/ring_track.h): its distance
+ * from the ring's centre-line changes by the normal part of alpha p, as
+ * in the linear model, and its tangential part follows the surface. */
+static void trial(const struct dc_hess *H, const struct dc_model *m, const double *x,
+                  const double *p, double alpha, double *xt)
 {
-	memcpy(xt, x, 3 * (size_t)n * sizeof *xt);
-	for (int q = 0; q < H->nfree; q++)
+	memcpy(xt, x, 3 * (size_t)m->sheet->n * sizeof *xt);
+	for (int q = 0; q < H->nfree; q++) {
+		const int i = H->part[q];
 		for (int a = 0; a < 3; a++)
-			xt[3 * H->part[q] + a] += alpha * p[3 * q + a];
+			xt[3 * i + a] += alpha * p[3 * q + a];
+		double dist, nv[3];
+		if (m->ring && dc_ring_track_normal(m->ring, x + 3 * i, &dist, nv)) {
+			double dn = alpha * (nv[0] * p[3 * q] + nv[1] * p[3 * q + 1] +
+			                     nv[2] * p[3 * q + 2]);
+			dc_ring_track_place(m->ring, xt + 3 * i, dist + dn);
+		}
+	}
 }
 
 /* Direction of most negative curvature of H, by inverse iteration with the
@@ -417,7 +429,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			int moved = 0;
 			for (double step = o->max_step; step > 1e-6 * o->max_step; step *= 0.5) {
 				for (int sgn = 1; sgn >= -1 && !moved; sgn -= 2) {
-					trial(H, n, x, p, sgn * step / md, w->xt);
+					trial(H, m, x, p, sgn * step / md, w->xt);
 					if (eval(w, m, w->xt, w->ft, &et) == DC_OK &&
 					    et.total < e.total - 1e-12 * fabs(e.total))
 						moved = 1;
@@ -470,7 +482,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		double alpha = 1.0, res_t = res;
 		int accepted = 0;
 		for (int ls = 0; ls < 40; ls++, alpha *= 0.5) {
-			trial(H, n, x, p, alpha, w->xt);
+			trial(H, m, x, p, alpha, w->xt);
 			if (eval(w, m, w->xt, w->ft, &et) != DC_OK) {
 				if (!fresh)
 					break;
