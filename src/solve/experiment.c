@@ -302,8 +302,8 @@ static struct dc_newton_opts newton_opts(const struct dc_params *p)
 enum { PROBE_MAX_ITER = 20 };
 
 /* Iterations Newton may take from the tracked predictor (predict) before
- * the step is done again from the plain secant: a step on the branch takes
- * 3-11 from it on the default experiment. */
+ * the step is done again from the plain secant: most steps on the branch
+ * take 3-7 from it on the default experiment. */
 enum { TRACK_MAX_ITER = 20 };
 
 /* Adds the cost of the minimization a into r. */
