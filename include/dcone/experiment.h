@@ -121,7 +121,7 @@ struct dc_step {
 	int factorizations;    /* Newton numeric factorizations */
 	int n_reused;          /* Newton iterations on an earlier factorization */
 	int n_tracked;         /* Newton: particles the predictor kept on the
-	                          ring (solve/ring_track.h) */
+	                          ring (dc_ring_place) */
 	int redone;            /* Newton: 1 if the step did not converge on
 	                          the branch from the tracked predictor and was
 	                          done again from the plain secant (iterations

@@ -75,4 +75,22 @@ double dc_ring_single(const struct dc_ring *r, const double p[3], double fp[3]);
 void dc_ring_hessian(const struct dc_ring *r, int n, const double *x,
                      struct dc_hess *H);
 
+/* Keeping particles on the lip while they slide over it.  A particle in
+ * contact carries a penetration of order 1e-4 mm on the default experiment
+ * (contact_k = 3000 N/mm) while it slides over the lip by 0.01-0.1 mm in a
+ * load step or a Newton step; a straight-line move of length t over a tube
+ * of radius r_c lifts it off by t^2 / (2 r_c) (0.08 mm: 5e-3 mm), dozens of
+ * times its penetration, so a secant predictor or a Newton step would take
+ * almost every contact off the ring, and the sheet, no longer held up, has
+ * an indefinite Hessian there (10-30 shifted, short Newton steps to bring
+ * the contacts back).  The solver moves such a particle along the tube's
+ * normal instead, a move along the surface to second order.
+ *
+ * dc_ring_normal: the distance of p from the centre-line [mm] and its
+ * outward unit normal n (may be NULL); returns 0 if p is out of reach. */
+int dc_ring_normal(const struct dc_ring *r, const double p[3], double *dist, double n[3]);
+/* Moves p along the tube's normal through p to distance dist > 0 [mm] from
+ * the centre-line. */
+void dc_ring_place(const struct dc_ring *r, double p[3], double dist);
+
 #endif /* DCONE_FORCES_H */

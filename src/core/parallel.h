@@ -26,14 +26,20 @@ enum {
  * of its supernodal factorization with num_threads(CHOLMOD_OMP_NUM_THREADS),
  * a constant fixed when it was built (4), so neither omp_set_num_threads
  * nor OMP_NUM_THREADS limits them; it opens up to three per supernode.
- * Measured on the default sheet with threads = 1 on the 2-core machine with
- * the other core busy: 4 threads in the process, 45 % of the samples in
- * libgomp and the kernel's futex and scheduler paths, the run twice as long
- * as with one thread.  With one thread asked for, dc_par_serial_begin makes
+ * Measured on the default sheet, threads = 1, the other core busy: 4 threads
+ * in the process, 45 % of the samples in libgomp and the kernel's futex and
+ * scheduler paths, the run twice as long as with one thread.  And with
+ * threads = 2 on the idle 2-core machine (ε 0 -> 0.05, 63 factorizations):
+ * factorizations 43.6 s against 3.4 s on one thread (13.1 s with
+ * OMP_WAIT_POLICY=PASSIVE): 4 threads on 2 cores, whatever the wait policy.
+ * So CHOLMOD always runs on the calling thread: dc_par_serial_begin makes
  * every region opened until dc_par_serial_end run on the calling thread
- * alone (max-active-levels 0: no region is active) and returns what
- * dc_par_serial_end restores; with more threads it changes nothing (CHOLMOD
- * then uses its 4). */
+ * alone (max-active-levels 0: no region is active; and one thread asked
+ * for, which OpenBLAS, called by CHOLMOD, reads: with max-active-levels 0
+ * alone, threads = 2 still made the factorizations 18 times slower) and
+ * returns what dc_par_serial_end restores.  The kernels outside these
+ * brackets use the threads. */
+
 /* A function whose loops must stay scalar (GCC's optimize attribute; other
  * compilers decide for themselves). */
 #if defined(__GNUC__) && !defined(__clang__)
@@ -44,24 +50,30 @@ enum {
 
 #ifdef _OPENMP
 #include <omp.h>
-static inline int dc_par_serial_begin(int nthreads)
+struct dc_par_saved {
+	int levels, threads;
+};
+static inline struct dc_par_saved dc_par_serial_begin(void)
 {
-	int old = omp_get_max_active_levels();
-	if (nthreads == 1)
-		omp_set_max_active_levels(0);
+	struct dc_par_saved old = { omp_get_max_active_levels(), omp_get_max_threads() };
+	omp_set_max_active_levels(0);
+	omp_set_num_threads(1);
 	return old;
 }
-static inline void dc_par_serial_end(int old)
+static inline void dc_par_serial_end(struct dc_par_saved old)
 {
-	omp_set_max_active_levels(old);
+	omp_set_max_active_levels(old.levels);
+	omp_set_num_threads(old.threads);
 }
 #else
-static inline int dc_par_serial_begin(int nthreads)
+struct dc_par_saved {
+	int unused;
+};
+static inline struct dc_par_saved dc_par_serial_begin(void)
 {
-	(void)nthreads;
-	return 0;
+	return (struct dc_par_saved){ 0 };
 }
-static inline void dc_par_serial_end(int old)
+static inline void dc_par_serial_end(struct dc_par_saved old)
 {
 	(void)old;
 }

@@ -62,6 +62,33 @@ static inline int ring_geom(const struct dc_ring *r, const double p[3], double *
 	return *dist < r->reach && *s > 0.0;
 }
 
+int dc_ring_normal(const struct dc_ring *r, const double p[3], double *dist, double n[3])
+{
+	double s, u, w, d;
+	if (!ring_geom(r, p, &s, &u, &w, &d) || !(d > 0.0))
+		return 0;
+	*dist = d;
+	if (n) {
+		n[0] = u / d * p[0] / s;
+		n[1] = u / d * p[1] / s;
+		n[2] = w / d;
+	}
+	return 1;
+}
+
+void dc_ring_place(const struct dc_ring *r, double p[3], double dist)
+{
+	double s = sqrt(p[0] * p[0] + p[1] * p[1]);
+	double u = s - r->R_t, w = p[2] - r->z_t;
+	double d = sqrt(u * u + w * w);
+	if (!(s > 0.0) || !(d > 0.0) || !(dist > 0.0))
+		return;
+	double g = dist / d, sn = r->R_t + g * u;
+	p[0] *= sn / s;
+	p[1] *= sn / s;
+	p[2] = r->z_t + g * w;
+}
+
 double dc_ring_single(const struct dc_ring *r, const double p[3], double fp[3])
 {
 	double s, u, w, dist;

@@ -11,7 +11,6 @@
 #include <string.h>
 
 #include "dcone/experiment.h"
-#include "solve/ring_track.h"
 
 struct dc_experiment {
 	struct dc_params p;
@@ -241,7 +240,7 @@ static void add_noise(const struct dc_experiment *ex, double *x)
  * x_prev); dc_experiment_next sets x_prev = x after a snap, so that the
  * step after one starts from its equilibrium (only the clamp moved).  With
  * track, a particle in contact with the ring in x keeps its penetration
- * (solve/ring_track.h): the secant would lift it off the lip.  Returns the
+ * (dc_ring_normal, forces.h): the secant would lift it off the lip.  Returns the
  * number of particles track moved. */
 static int predict(struct dc_experiment *ex, int k, double d, int track)
 {
@@ -264,10 +263,10 @@ static int predict(struct dc_experiment *ex, int k, double d, int track)
 		double dist, dist_t;
 		for (int i = 0; track && i < n; i++)
 			if (!ex->sheet.clamped[i] &&
-			    dc_ring_track_normal(&ex->ring, ex->x + 3 * i, &dist, NULL) &&
-			    !(dc_ring_track_normal(&ex->ring, ex->x_try + 3 * i, &dist_t, NULL) &&
+			    dc_ring_normal(&ex->ring, ex->x + 3 * i, &dist, NULL) &&
+			    !(dc_ring_normal(&ex->ring, ex->x_try + 3 * i, &dist_t, NULL) &&
 			      dist_t == dist)) {
-				dc_ring_track_place(&ex->ring, ex->x_try + 3 * i, dist);
+				dc_ring_place(&ex->ring, ex->x_try + 3 * i, dist);
 				moved++;
 			}
 	}

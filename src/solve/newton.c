@@ -18,7 +18,6 @@
 
 #include "core/parallel.h"
 #include "dcone/minimize.h"
-#include "solve/ring_track.h"
 
 struct dc_newton {
 	struct dc_hess H;
@@ -27,7 +26,6 @@ struct dc_newton {
 	cholmod_factor *L;
 	cholmod_dense *b, *X, *Y, *E;
 	double *f, *xt, *ft;    /* 3n */
-	int nthreads;           /* the model's: 1 keeps CHOLMOD on one thread */
 	double lam_last;        /* last shift that worked (0 if none needed) */
 	int have_factor;        /* L holds a positive definite factorization */
 	double lam_factor;      /* of H + lam_factor I */
@@ -89,8 +87,7 @@ int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
 		Ap[c] = (int)H->colp[c];
 	for (long k = 0; k < H->nnz; k++)
 		Ai[k] = H->rowi[k];
-	w->nthreads = m->nthreads;
-	int lv = dc_par_serial_begin(w->nthreads);
+	struct dc_par_saved lv = dc_par_serial_begin();
 	/* METIS nested dissection: on the default sheet (15,138 free dofs) it
 	 * gives L 2.70e6 nonzeros and 0.71 GFlop per factorization, against
 	 * 3.02e6 and 1.03 GFlop with CHOLMOD's default choice (AMD), and a
@@ -160,7 +157,7 @@ static int factor(struct dc_newton *w, double lam)
 	double beta[2] = { lam, 0.0 };
 	double t0 = dc_now_seconds();
 	memcpy(w->A->x, w->H.val, (size_t)w->H.nnz * sizeof(double));
-	int lv = dc_par_serial_begin(w->nthreads);
+	struct dc_par_saved lv = dc_par_serial_begin();
 	int ok = cholmod_factorize_p(w->A, beta, NULL, 0, w->L, &w->cm);
 	dc_par_serial_end(lv);
 	w->t.factor += dc_now_seconds() - t0;
@@ -216,7 +213,7 @@ static int factor_shifted(struct dc_newton *w, double *lam, int *nfact)
 static int solve(struct dc_newton *w)
 {
 	double t0 = dc_now_seconds();
-	int lv = dc_par_serial_begin(w->nthreads);
+	struct dc_par_saved lv = dc_par_serial_begin();
 	int ok = cholmod_solve2(CHOLMOD_A, w->L, w->b, NULL, &w->X, NULL, &w->Y, &w->E, &w->cm);
 	dc_par_serial_end(lv);
 	if (ok)
@@ -268,7 +265,7 @@ static void gather(const struct dc_hess *H, const double *f, double *v)
 }
 
 /* xt = x + alpha p on the free particles; a particle in contact with the
- * ring at x moves over the lip instead (solve/ring_track.h): its distance
+ * ring at x moves over the lip instead (dc_ring_normal, forces.h): its distance
  * from the ring's centre-line changes by the normal part of alpha p, as
  * in the linear model, and its tangential part follows the surface. */
 static void trial(const struct dc_hess *H, const struct dc_model *m, const double *x,
@@ -280,10 +277,10 @@ static void trial(const struct dc_hess *H, const struct dc_model *m, const doubl
 		for (int a = 0; a < 3; a++)
 			xt[3 * i + a] += alpha * p[3 * q + a];
 		double dist, nv[3];
-		if (m->ring && dc_ring_track_normal(m->ring, x + 3 * i, &dist, nv)) {
+		if (m->ring && dc_ring_normal(m->ring, x + 3 * i, &dist, nv)) {
 			double dn = alpha * (nv[0] * p[3 * q] + nv[1] * p[3 * q + 1] +
 			                     nv[2] * p[3 * q + 2]);
-			dc_ring_track_place(m->ring, xt + 3 * i, dist + dn);
+			dc_ring_place(m->ring, xt + 3 * i, dist + dn);
 		}
 	}
 }
