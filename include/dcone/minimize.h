@@ -22,6 +22,9 @@ struct dc_newton_times {
 	int n_eval, n_hessian, n_solve;
 };
 
+/* t += a, every field. */
+void dc_newton_times_add(struct dc_newton_times *t, const struct dc_newton_times *a);
+
 struct dc_min_result {
 	enum dc_min_outcome outcome;
 	int iterations;

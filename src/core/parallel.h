@@ -30,13 +30,13 @@ enum {
  * in the process, 45 % of the samples in libgomp and the kernel's futex and
  * scheduler paths, the run twice as long as with one thread.  And with
  * threads = 2 on the idle 2-core machine (ε 0 -> 0.05, 63 factorizations):
- * factorizations 43.6 s against 3.4 s on one thread (13.1 s with
+ * factorizations 43.6 s against 3.3 s on one thread (13.1 s with
  * OMP_WAIT_POLICY=PASSIVE): 4 threads on 2 cores, whatever the wait policy.
  * So CHOLMOD always runs on the calling thread: dc_par_serial_begin makes
  * every region opened until dc_par_serial_end run on the calling thread
  * alone (max-active-levels 0: no region is active; and one thread asked
  * for, which OpenBLAS, called by CHOLMOD, reads: with max-active-levels 0
- * alone, threads = 2 still made the factorizations 18 times slower) and
+ * alone, threads = 2 did not finish those 63 factorizations in minutes) and
  * returns what dc_par_serial_end restores.  The kernels outside these
  * brackets use the threads. */
 

@@ -252,13 +252,7 @@ static void log_step(struct dc_rundir *r, const struct dc_step *st)
 /* Adds step st's solver times to the session's. */
 static void add_phase_times(struct phase_times *pt, const struct dc_step *st)
 {
-	pt->solver.eval += st->t.eval;
-	pt->solver.hessian += st->t.hessian;
-	pt->solver.factor += st->t.factor;
-	pt->solver.solve += st->t.solve;
-	pt->solver.n_eval += st->t.n_eval;
-	pt->solver.n_hessian += st->t.n_hessian;
-	pt->solver.n_solve += st->t.n_solve;
+	dc_newton_times_add(&pt->solver, &st->t);
 	pt->factorizations += st->factorizations;
 	pt->steps += st->seconds;
 	pt->bisect += st->t_bisect_wall;

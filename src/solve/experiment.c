@@ -320,13 +320,7 @@ static void add_cost(struct dc_min_result *r, const struct dc_min_result *a)
 	r->n_negcurv += a->n_negcurv;
 	r->factorizations += a->factorizations;
 	r->n_reused += a->n_reused;
-	r->t.eval += a->t.eval;
-	r->t.hessian += a->t.hessian;
-	r->t.factor += a->t.factor;
-	r->t.solve += a->t.solve;
-	r->t.n_eval += a->t.n_eval;
-	r->t.n_hessian += a->t.n_hessian;
-	r->t.n_solve += a->t.n_solve;
+	dc_newton_times_add(&r->t, &a->t);
 }
 
 /* Where the branch of the equilibrium x_lo at clamp height d_lo (stable)

@@ -45,6 +45,17 @@ const char *dc_min_outcome_name(enum dc_min_outcome o)
 	return "unknown";
 }
 
+void dc_newton_times_add(struct dc_newton_times *t, const struct dc_newton_times *a)
+{
+	t->eval += a->eval;
+	t->hessian += a->hessian;
+	t->factor += a->factor;
+	t->solve += a->solve;
+	t->n_eval += a->n_eval;
+	t->n_hessian += a->n_hessian;
+	t->n_solve += a->n_solve;
+}
+
 void dc_newton_defaults(struct dc_newton_opts *o)
 {
 	o->ftol = 1e-9;
