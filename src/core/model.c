@@ -22,12 +22,20 @@ static void set_threads(const struct dc_model *m)
 #endif
 }
 
+#ifdef _OPENMP
+/* The threads m asks for (0: OpenMP's default). */
+static int asked_threads(const struct dc_model *m)
+{
+	return m->nthreads > 0 ? m->nthreads : omp_get_max_threads();
+}
+#endif
+
 int dc_model_threads_init(struct dc_model *m, char *err)
 {
 	m->fbuf = NULL;
 	m->nbuf = 0;
 #ifdef _OPENMP
-	int T = m->nthreads > 0 ? m->nthreads : omp_get_max_threads();
+	int T = asked_threads(m);
 	if (T > DC_MAX_THREADS)
 		T = DC_MAX_THREADS;
 	if (T < 2)
@@ -59,7 +67,7 @@ int dc_model_eval_threads(const struct dc_model *m)
 {
 #ifdef _OPENMP
 	const struct dc_sheet *s = m->sheet;
-	int T = m->nthreads > 0 ? m->nthreads : omp_get_max_threads();
+	int T = asked_threads(m);
 	if (T > m->nbuf + 1)
 		T = m->nbuf + 1;
 	if (s->bonds.n + s->trip.n < DC_PAR_MIN_EVAL)
