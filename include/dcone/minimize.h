@@ -10,7 +10,9 @@ enum dc_min_outcome {
 	DC_MIN_MAXITER,     /* iteration budget spent */
 	DC_MIN_NAN,         /* energy or force not finite */
 	DC_MIN_STALLED,     /* line search could not make progress */
-	DC_MIN_SOLVER       /* sparse factorization failed for another reason */
+	DC_MIN_SOLVER,      /* sparse factorization failed for another reason */
+	DC_MIN_TRAVEL       /* Newton: an iterate went farther than max_travel
+	                       from the starting point */
 };
 
 /* Wall time [s] of the phases of Newton's method over one minimization. */
@@ -50,6 +52,9 @@ struct dc_newton_opts {
 	                        reuse_rate; 0: factorize at every iteration */
 	double reuse_rate;   /* reuse while a full step lowers the residual
 	                        below reuse_rate times what it was */
+	double max_travel;   /* > 0: give up (DC_MIN_TRAVEL) when an iterate's
+	                        largest particle distance from the starting point
+	                        exceeds it [mm]; 0: no limit */
 };
 
 /* FIRE 2.0 options; dc_fire_defaults gives LAMMPS's min_style fire values.

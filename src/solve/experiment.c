@@ -309,7 +309,10 @@ enum { PROBE_MAX_ITER = 20 };
 
 /* Iterations Newton may take from the tracked predictor (predict) before
  * the step is done again from the plain secant: most steps on the branch
- * take 3-7 from it on the default experiment. */
+ * take 3-7 from it on the default experiment.  The attempt also ends as
+ * soon as an iterate is farther from the predictor than a snap's
+ * equilibrium would be (max_travel): the step would be done again anyway,
+ * and its tracked iterations spent for nothing. */
 enum { TRACK_MAX_ITER = 20 };
 
 /* Adds the cost of the minimization a into r. */
@@ -494,6 +497,10 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 			int tracked = st->n_tracked > 0;
 			if (tracked && o.max_iter > TRACK_MAX_ITER)
 				o.max_iter = TRACK_MAX_ITER;
+			/* an iterate beyond the snap criterion's distance from the
+			 * predictor has left the branch: the attempt is over */
+			if (tracked)
+				o.max_travel = DC_SNAP_CORRECTION * fabs(d - ex->d);
 			rc = dc_newton_minimize(ex->newton, &ex->model, ex->x_try, &o, &r, err);
 			if (rc == DC_OK && tracked &&
 			    !(r.outcome == DC_MIN_CONVERGED && r.stable == 1 &&

@@ -26,6 +26,7 @@ struct dc_newton {
 	cholmod_factor *L;
 	cholmod_dense *b, *X, *Y, *E;
 	double *f, *xt, *ft;    /* 3n */
+	double *x0;             /* 3n: the starting point (max_travel) */
 	double lam_last;        /* last shift that worked (0 if none needed) */
 	int have_factor;        /* L holds a positive definite factorization */
 	double lam_factor;      /* of H + lam_factor I */
@@ -41,6 +42,7 @@ const char *dc_min_outcome_name(enum dc_min_outcome o)
 	case DC_MIN_NAN: return "nan";
 	case DC_MIN_STALLED: return "stalled";
 	case DC_MIN_SOLVER: return "solver-failure";
+	case DC_MIN_TRAVEL: return "left-the-start";
 	}
 	return "unknown";
 }
@@ -63,6 +65,7 @@ void dc_newton_defaults(struct dc_newton_opts *o)
 	o->max_step = 1.0;
 	o->reuse = 0;
 	o->reuse_rate = 0.5;
+	o->max_travel = 0.0;
 }
 
 int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
@@ -87,8 +90,9 @@ int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
 	w->f = malloc(n3 * sizeof *w->f);
 	w->xt = malloc(n3 * sizeof *w->xt);
 	w->ft = malloc(n3 * sizeof *w->ft);
+	w->x0 = malloc(n3 * sizeof *w->x0);
 	w->b = cholmod_zeros((size_t)H->ncol, 1, CHOLMOD_REAL, &w->cm);
-	if (!w->A || !w->f || !w->xt || !w->ft || !w->b) {
+	if (!w->A || !w->f || !w->xt || !w->ft || !w->x0 || !w->b) {
 		dc_newton_destroy(w);
 		snprintf(err, DC_ERRLEN, "out of memory for the Newton workspace");
 		return DC_ENOMEM;
@@ -139,6 +143,7 @@ void dc_newton_destroy(struct dc_newton *w)
 	free(w->f);
 	free(w->xt);
 	free(w->ft);
+	free(w->x0);
 	free(w);
 }
 
@@ -268,6 +273,20 @@ static double max_disp(const struct dc_hess *H, const double *p)
 	return sqrt(m);
 }
 
+/* Largest distance of a free particle of x from x0 [mm]. */
+static double travel(const struct dc_hess *H, const double *x, const double *x0)
+{
+	double m = 0.0;
+	for (int q = 0; q < H->nfree; q++) {
+		const double *a = x + 3 * H->part[q], *b = x0 + 3 * H->part[q];
+		double u = (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+		           (a[2] - b[2]) * (a[2] - b[2]);
+		if (u > m)
+			m = u;
+	}
+	return sqrt(m);
+}
+
 static void gather(const struct dc_hess *H, const double *f, double *v)
 {
 	for (int q = 0; q < H->nfree; q++)
@@ -383,6 +402,8 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 	 * step (a chord step), which the previous step's contraction decides */
 	int fresh = 0, reuse = o->reuse && w->have_factor;
 	memset(&w->t, 0, sizeof w->t);
+	if (o->max_travel > 0.0)
+		memcpy(w->x0, x, 3 * (size_t)n * sizeof *x);
 	if (eval(w, m, x, w->f, &e) != DC_OK) {
 		r->outcome = DC_MIN_NAN;
 		goto done;
@@ -523,6 +544,11 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		memcpy(x, w->xt, 3 * (size_t)n * sizeof *x);
 		memcpy(w->f, w->ft, 3 * (size_t)n * sizeof *x);
 		e = et;
+		if (o->max_travel > 0.0 && travel(H, x, w->x0) > o->max_travel) {
+			r->outcome = DC_MIN_TRAVEL;
+			res = res_t;
+			break;
+		}
 		/* keep the factorization for the next step only while a full
 		 * step contracts the residual fast enough to beat a new one */
 		reuse = o->reuse && alpha == 1.0 && res_t <= o->reuse_rate * res;
