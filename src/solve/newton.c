@@ -111,6 +111,19 @@ int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
 	 * METIS falls back to its default. */
 	w->cm.nmethods = 1;
 	w->cm.method[0].ordering = CHOLMOD_METIS;
+	/* Relaxed amalgamation coarser than CHOLMOD's default (nrelax 4, 16,
+	 * 48; zrelax 0.8, 0.1, 0.05): bigger supernodes with a few explicit
+	 * zeros, which the dense kernels run faster than they cost.  Measured
+	 * on eps 0 -> 0.35 of the default experiment (955 factorizations, the
+	 * same iterates, forces within 1.5e-13): factorizations 60.0-60.2 s ->
+	 * 51.2-52.7 s; the factor takes 5,235 B per particle against 4,579.
+	 * Coarser still (16, 64, 256; 0.9, 0.5, 0.2) was slower. */
+	w->cm.nrelax[0] = 8;
+	w->cm.nrelax[1] = 32;
+	w->cm.nrelax[2] = 96;
+	w->cm.zrelax[0] = 0.9;
+	w->cm.zrelax[1] = 0.3;
+	w->cm.zrelax[2] = 0.1;
 	w->L = cholmod_analyze(w->A, &w->cm);
 	if (!w->L) {
 		w->cm.nmethods = 0;
