@@ -13,7 +13,9 @@
  * several minima: a test of two minimizers must not sit there).
  *
  * Also: a tiny iteration budget gives DC_MIN_MAXITER, a NaN gives
- * DC_MIN_NAN, constrained particles never move, FIRE's time-step rule. */
+ * DC_MIN_NAN, max_travel gives DC_MIN_TRAVEL at the first iterate beyond
+ * it and changes nothing when no iterate goes beyond it, constrained
+ * particles never move, FIRE's time-step rule. */
 #include <float.h>
 #include <math.h>
 #include <setjmp.h>
@@ -447,6 +449,51 @@ static void test_tiny_budget(void **state)
 	dc_newton_destroy(w);
 }
 
+/* max_travel: with a bound no iterate reaches, the minimization is the one
+ * without a bound, bit for bit; with half the distance the solution lies
+ * from the start, it stops (DC_MIN_TRAVEL) at an iterate beyond that
+ * half, in fewer iterations, and reports that iterate. */
+static void test_travel(void **state)
+{
+	struct problem *p = *state;
+	const struct dc_model *m = &p->m;
+	const int n = p->s.n;
+	char err[DC_ERRLEN];
+	struct dc_newton *w;
+	assert_int_equal(dc_newton_create(&w, m, err), DC_OK);
+	struct dc_newton_opts no;
+	dc_newton_defaults(&no);
+	no.ftol = FTOL;
+	struct dc_min_result r0, r;
+	double *x0 = copy_start(p), *x = copy_start(p);
+	assert_int_equal(dc_newton_minimize(w, m, x0, &no, &r0, err), DC_OK);
+	assert_int_equal(r0.outcome, DC_MIN_CONVERGED);
+	const double D = max_particle_diff(n, x0, p->x_start);
+	assert_true(D > 0.0 && r0.iterations >= 2);
+
+	no.max_travel = 1e3;   /* mm: the sheet is 16 mm across */
+	assert_int_equal(dc_newton_minimize(w, m, x, &no, &r, err), DC_OK);
+	assert_int_equal(r.outcome, DC_MIN_CONVERGED);
+	assert_int_equal(r.iterations, r0.iterations);
+	assert_memory_equal(x, x0, 3 * (size_t)n * sizeof *x);
+
+	memcpy(x, p->x_start, 3 * (size_t)n * sizeof *x);
+	no.max_travel = 0.5 * D;
+	assert_int_equal(dc_newton_minimize(w, m, x, &no, &r, err), DC_OK);
+	assert_int_equal(r.outcome, DC_MIN_TRAVEL);
+	assert_string_equal(dc_min_outcome_name(r.outcome), "left-the-start");
+	assert_true(r.iterations >= 1 && r.iterations < r0.iterations);
+	assert_true(max_particle_diff(n, x, p->x_start) > no.max_travel);
+	assert_true(r.stable == -1);
+	assert_report_matches(m, x, &r);
+	print_message("max_travel: converged in %d iterations %.3g mm from the start; with "
+	              "max_travel %.3g mm stopped after %d at %.3g mm\n", r0.iterations, D,
+	              no.max_travel, r.iterations, max_particle_diff(n, x, p->x_start));
+	free(x0);
+	free(x);
+	dc_newton_destroy(w);
+}
+
 static void test_nan_start(void **state)
 {
 	struct problem *p = *state;
@@ -616,6 +663,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_same_equilibrium),
 		cmocka_unit_test(test_tiny_budget),
+		cmocka_unit_test(test_travel),
 		cmocka_unit_test(test_nan_start),
 		cmocka_unit_test(test_fire_nan_midway),
 		cmocka_unit_test(test_constrained_do_not_move),
