@@ -14,6 +14,8 @@ struct dc_bonds {
 	double q0;      /* rest length [mm] */
 	int ncolor;     /* bonds sorted by colour: no two bonds of one colour */
 	int *color_start; /* share a particle; colour c is [start[c], start[c+1]) */
+	int *ij_forces; /* the same bonds in the force kernels' order (see
+	                   dc_force_order); NULL: ij's */
 };
 
 /* Collinear triplets (i, j, k), j the middle particle.  Bending energy:
@@ -25,6 +27,7 @@ struct dc_triplets {
 	double k;       /* prefactor [mJ] */
 	int ncolor;
 	int *color_start;
+	int *ijk_forces; /* the same triplets in the force kernels' order; NULL: ijk's */
 };
 
 /* Geometry of the lattice. */
@@ -64,5 +67,16 @@ void dc_sheet_free(struct dc_sheet *s);
  * by colour and returns the colour starts (ncolor + 1 entries, malloc'd). */
 int dc_color_terms(int *idx, int nterm, int arity, int npart,
                    int *ncolor, int **color_start);
+
+/* The force kernels' order of terms (each a tuple of `arity` particle
+ * indices; key particle: the lower of a bond's two, a triplet's middle one):
+ * by key particle, ties in idx's order.  The lattice numbers particles row
+ * by row, so consecutive terms touch nearby particles and a contiguous
+ * share of the terms (a thread's) touches about its own share of the
+ * particles; the colour order makes every colour sweep all of them.
+ * Measured (bench_kernels): 130 -> 49 ms per evaluation on a sheet of 1e6
+ * particles, the default sheet's unchanged within the noise; damped MD on
+ * 2 threads 1.3 -> 1.65 times one.  *out: a malloc'd copy. */
+int dc_force_order(const int *idx, int nterm, int arity, int **out);
 
 #endif /* DCONE_SHEET_H */

@@ -12,6 +12,37 @@
  * (1,0) is +x, (0,1) is 60 degrees, (-1,1) is 120 degrees. */
 static const int lat_dir[3][2] = { { 1, 0 }, { 0, 1 }, { -1, 1 } };
 
+static int cmp_key(const void *a, const void *b)
+{
+	const long long p = *(const long long *)a, q = *(const long long *)b;
+	return (p > q) - (p < q);
+}
+
+int dc_force_order(const int *idx, int nterm, int arity, int **out)
+{
+	*out = malloc(((size_t)nterm * (size_t)arity + 1) * sizeof **out);
+	long long *key = malloc(((size_t)nterm + 1) * sizeof *key);
+	if (!*out || !key) {
+		free(*out);
+		free(key);
+		*out = NULL;
+		return DC_ENOMEM;
+	}
+	for (int t = 0; t < nterm; t++) {
+		const int *q = idx + (size_t)arity * t;
+		const int kp = arity == 2 ? (q[0] < q[1] ? q[0] : q[1]) : q[1];
+		key[t] = (long long)kp << 32 | (long long)t;
+	}
+	qsort(key, (size_t)nterm, sizeof *key, cmp_key);
+	for (int u = 0; u < nterm; u++) {
+		const int t = (int)(key[u] & 0xffffffffLL);
+		memcpy(*out + (size_t)arity * u, idx + (size_t)arity * t,
+		       (size_t)arity * sizeof **out);
+	}
+	free(key);
+	return DC_OK;
+}
+
 int dc_color_terms(int *idx, int nterm, int arity, int npart, int *ncolor,
                    int **color_start)
 {
@@ -183,6 +214,10 @@ int dc_sheet_build(struct dc_sheet *s, const struct dc_sheet_params *p, char *er
 	if (rc == DC_OK)
 		rc = dc_color_terms(s->trip.ijk, nt, 3, n, &s->trip.ncolor,
 		                    &s->trip.color_start);
+	if (rc == DC_OK)
+		rc = dc_force_order(s->bonds.ij, nb, 2, &s->bonds.ij_forces);
+	if (rc == DC_OK)
+		rc = dc_force_order(s->trip.ijk, nt, 3, &s->trip.ijk_forces);
 	if (rc != DC_OK) {
 		dc_sheet_free(s);
 		return rc;
@@ -200,7 +235,9 @@ void dc_sheet_free(struct dc_sheet *s)
 	free(s->clamped);
 	free(s->bonds.ij);
 	free(s->bonds.color_start);
+	free(s->bonds.ij_forces);
 	free(s->trip.ijk);
 	free(s->trip.color_start);
+	free(s->trip.ijk_forces);
 	memset(s, 0, sizeof *s);
 }

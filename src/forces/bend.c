@@ -56,7 +56,7 @@ double dc_bend_range(const struct dc_triplets *t, int lo, int hi,
 	double E = 0.0;
 	for (int q0 = lo; q0 < hi; q0 += DC_TERM_BLOCK) {
 		const int nb = hi - q0 < DC_TERM_BLOCK ? hi - q0 : DC_TERM_BLOCK;
-		const int *ijk = t->ijk + 3 * (size_t)q0;
+		const int *ijk = (t->ijk_forces ? t->ijk_forces : t->ijk) + 3 * (size_t)q0;
 		double a[3][DC_TERM_BLOCK], b[3][DC_TERM_BLOCK];
 		double ga[3][DC_TERM_BLOCK], gb[3][DC_TERM_BLOCK], eb[DC_TERM_BLOCK];
 		gather_ab(ijk, nb, x, a, b);

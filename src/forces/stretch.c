@@ -36,7 +36,7 @@ double dc_stretch_range(const struct dc_bonds *b, int lo, int hi,
 	double E = 0.0;
 	for (int t0 = lo; t0 < hi; t0 += DC_TERM_BLOCK) {
 		const int nb = hi - t0 < DC_TERM_BLOCK ? hi - t0 : DC_TERM_BLOCK;
-		const int *ij = b->ij + 2 * (size_t)t0;
+		const int *ij = (b->ij_forces ? b->ij_forces : b->ij) + 2 * (size_t)t0;
 		double d[3][DC_TERM_BLOCK], g[3][DC_TERM_BLOCK], es[DC_TERM_BLOCK];
 		gather_d(ij, nb, x, d);
 		for (int u = 0; u < nb; u++) {

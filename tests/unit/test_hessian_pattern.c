@@ -191,6 +191,8 @@ static void check_slot(struct dc_hess *H, int slot, int pi, int pj, const char *
 static struct dc_sheet turned_round(const struct dc_sheet *s)
 {
 	struct dc_sheet r = *s;
+	r.bonds.ij_forces = NULL;   /* s's order would not be r's terms */
+	r.trip.ijk_forces = NULL;
 	r.bonds.ij = malloc(2 * (size_t)s->bonds.n * sizeof(int));
 	r.trip.ijk = malloc(3 * (size_t)s->trip.n * sizeof(int));
 	assert_non_null(r.bonds.ij);
