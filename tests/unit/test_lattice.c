@@ -1,7 +1,7 @@
 /* The lattice against its geometry: particle, bond and triplet counts from
  * an independent row-by-row count, the area law, the centre and the lattice
  * direction, interior coordination, the clamp, the stiffness constants and
- * the colouring of the terms. */
+ * the colouring of the terms, and the force kernels' order of them. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -390,6 +390,66 @@ static void test_colouring(void **state)
 	free(start);
 }
 
+/* The force kernels' order: on each sheet the same terms as the colour
+ * order (a permutation: every term of ij found once), by key particle
+ * (the lower of a bond's, a triplet's middle one), ties in the colour
+ * order's order; and dc_force_order directly on a hand-made list. */
+static int key_of(const int *q, int arity)
+{
+	return arity == 2 ? (q[0] < q[1] ? q[0] : q[1]) : q[1];
+}
+
+static void check_force_order(const int *idx, const int *ord, int nterm, int arity)
+{
+	/* position of each term in idx, found by content: the terms are
+	 * distinct (test_bonds_triplets), so the match is unique */
+	int *pos = malloc(((size_t)nterm + 1) * sizeof *pos);
+	unsigned char *used = calloc((size_t)nterm + 1, 1);
+	assert_non_null(pos);
+	assert_non_null(used);
+	for (int u = 0; u < nterm; u++) {
+		const int *q = ord + (size_t)arity * u;
+		pos[u] = -1;
+		for (int t = 0; t < nterm && pos[u] < 0; t++)
+			if (!used[t] && memcmp(q, idx + (size_t)arity * t,
+			                       (size_t)arity * sizeof *q) == 0)
+				pos[u] = t;
+		assert_true(pos[u] >= 0);
+		used[pos[u]] = 1;
+		if (u > 0) {
+			const int k0 = key_of(ord + (size_t)arity * (u - 1), arity), k1 = key_of(q, arity);
+			assert_true(k0 < k1 || (k0 == k1 && pos[u - 1] < pos[u]));
+		}
+	}
+	free(pos);
+	free(used);
+}
+
+static void test_force_order(void **state)
+{
+	(void)state;
+	for (int c = 0; c < NCASES; c++) {
+		struct dc_sheet s;
+		tu_sheet_build(&s, CASES[c][0], CASES[c][1], 0.0, 1.0, 1.0);
+		assert_non_null(s.bonds.ij_forces);
+		assert_non_null(s.trip.ijk_forces);
+		check_force_order(s.bonds.ij, s.bonds.ij_forces, s.bonds.n, 2);
+		check_force_order(s.trip.ijk, s.trip.ijk_forces, s.trip.n, 3);
+		dc_sheet_free(&s);
+	}
+	const int bonds[] = { 5, 2, 1, 0, 4, 2, 0, 3, 2, 9 };
+	const int want[] = { 1, 0, 0, 3, 5, 2, 4, 2, 2, 9 };
+	int *out;
+	assert_int_equal(dc_force_order(bonds, 5, 2, &out), DC_OK);
+	assert_memory_equal(out, want, sizeof want);
+	free(out);
+	const int trip[] = { 0, 4, 8, 1, 2, 3, 7, 4, 1 };
+	const int want3[] = { 1, 2, 3, 0, 4, 8, 7, 4, 1 };
+	assert_int_equal(dc_force_order(trip, 3, 3, &out), DC_OK);
+	assert_memory_equal(out, want3, sizeof want3);
+	free(out);
+}
+
 /* ---- bad geometry -------------------------------------------------------- */
 
 static void test_bad_params(void **state)
@@ -422,6 +482,7 @@ int main(void)
 		cmocka_unit_test(test_constants),
 		cmocka_unit_test(test_clamp),
 		cmocka_unit_test(test_colouring),
+		cmocka_unit_test(test_force_order),
 		cmocka_unit_test(test_bad_params),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
