@@ -74,9 +74,10 @@ int dc_color_terms(int *idx, int nterm, int arity, int npart,
  * by row, so consecutive terms touch nearby particles and a contiguous
  * share of the terms (a thread's) touches about its own share of the
  * particles; the colour order makes every colour sweep all of them.
- * Measured (bench_kernels): 130 -> 49 ms per evaluation on a sheet of 1e6
- * particles, the default sheet's unchanged within the noise; damped MD on
- * 2 threads 1.3 -> 1.65 times one.  *out: a malloc'd copy. */
+ * Measured (bench_kernels, docs/performance.md): 134-137 -> 36-48 ms per
+ * evaluation on a sheet of 1e6 particles, the default sheet's unchanged
+ * within the noise; damped MD on 2 threads 1.37 -> 1.68 times one (medians
+ * of 3).  *out: a malloc'd copy. */
 int dc_force_order(const int *idx, int nterm, int arity, int **out);
 
 #endif /* DCONE_SHEET_H */

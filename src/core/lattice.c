@@ -1,5 +1,6 @@
 /* The triangular lattice in a disk: particles, bonds, collinear triplets,
- * clamp, and the colouring of terms used by the threaded kernels. */
+ * clamp, the colouring of terms used by the threaded Hessian and the
+ * particle order of terms used by the force kernels. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
