@@ -54,4 +54,7 @@ int dc_model_hessian(const struct dc_model *m, const double *x, struct dc_hess *
 /* Largest |f_i| over free particles [N]; NaN if any force is not finite. */
 double dc_model_residual(const struct dc_model *m, const double *f);
 
+/* Largest distance |a_i - b_i| over free particles [mm] (a, b: 3n). */
+double dc_model_max_distance(const struct dc_model *m, const double *a, const double *b);
+
 #endif /* DCONE_MODEL_H */

@@ -205,6 +205,23 @@ int dc_model_hessian(const struct dc_model *m, const double *x, struct dc_hess *
 	return DC_OK;
 }
 
+double dc_model_max_distance(const struct dc_model *m, const double *a, const double *b)
+{
+	double c2 = 0.0;
+	for (int i = 0; i < m->sheet->n; i++) {
+		if (m->fixed[i])
+			continue;
+		double s = 0.0;
+		for (int q = 0; q < 3; q++) {
+			const double u = a[3 * i + q] - b[3 * i + q];
+			s += u * u;
+		}
+		if (s > c2)
+			c2 = s;
+	}
+	return sqrt(c2);
+}
+
 double dc_model_residual(const struct dc_model *m, const double *f)
 {
 	double r2 = 0.0;

@@ -280,19 +280,7 @@ static int predict(struct dc_experiment *ex, int k, double d, int track)
 /* Largest distance of a free particle of x from the predictor [mm]. */
 static double correction(const struct dc_experiment *ex, const double *x)
 {
-	double c2 = 0.0;
-	for (int i = 0; i < ex->sheet.n; i++) {
-		if (ex->sheet.clamped[i])
-			continue;
-		double a = 0.0;
-		for (int q = 0; q < 3; q++) {
-			double u = x[3 * i + q] - ex->x_pred[3 * i + q];
-			a += u * u;
-		}
-		if (a > c2)
-			c2 = a;
-	}
-	return sqrt(c2);
+	return dc_model_max_distance(&ex->model, x, ex->x_pred);
 }
 
 static struct dc_newton_opts newton_opts(const struct dc_params *p)

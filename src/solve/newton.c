@@ -286,20 +286,6 @@ static double max_disp(const struct dc_hess *H, const double *p)
 	return sqrt(m);
 }
 
-/* Largest distance of a free particle of x from x0 [mm]. */
-static double travel(const struct dc_hess *H, const double *x, const double *x0)
-{
-	double m = 0.0;
-	for (int q = 0; q < H->nfree; q++) {
-		const double *a = x + 3 * H->part[q], *b = x0 + 3 * H->part[q];
-		double u = (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
-		           (a[2] - b[2]) * (a[2] - b[2]);
-		if (u > m)
-			m = u;
-	}
-	return sqrt(m);
-}
-
 static void gather(const struct dc_hess *H, const double *f, double *v)
 {
 	for (int q = 0; q < H->nfree; q++)
@@ -557,9 +543,8 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		memcpy(x, w->xt, 3 * (size_t)n * sizeof *x);
 		memcpy(w->f, w->ft, 3 * (size_t)n * sizeof *x);
 		e = et;
-		if (o->max_travel > 0.0 && travel(H, x, w->x0) > o->max_travel) {
+		if (o->max_travel > 0.0 && dc_model_max_distance(m, x, w->x0) > o->max_travel) {
 			r->outcome = DC_MIN_TRAVEL;
-			res = res_t;
 			break;
 		}
 		/* keep the factorization for the next step only while a full
