@@ -33,6 +33,9 @@ find_package(PkgConfig REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIB cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIB suitesparseconfig REQUIRED)
+# LAPACK (dpotrf, dlauum) and BLAS for the dense separator of the two-domain
+# factorization (src/solve/split.c); the same libraries CHOLMOD calls.
+find_package(LAPACK REQUIRED)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
@@ -46,7 +49,7 @@ target_compile_options(dcone PRIVATE ${DCONE_WARN})
 # force kernels' blocked loops vectorize (docs/performance.md, "Kernels").
 target_compile_options(dcone PRIVATE -fno-math-errno)
 target_compile_definitions(dcone PRIVATE DCONE_BUILD_FLAGS="${CMAKE_C_FLAGS} ${CMAKE_C_FLAGS_RELEASE}")
-target_link_libraries(dcone PUBLIC OpenMP::OpenMP_C ${CHOLMOD_LIB} ${SUITESPARSECONFIG_LIB}
+target_link_libraries(dcone PUBLIC OpenMP::OpenMP_C ${CHOLMOD_LIB} ${SUITESPARSECONFIG_LIB} ${LAPACK_LIBRARIES}
                       PkgConfig::CJSON PkgConfig::INIH m)
 # Figures are a feature of every run (src/io/plot.c): PLplot is required.
 target_link_libraries(dcone PUBLIC PkgConfig::PLPLOT)

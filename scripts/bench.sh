@@ -351,6 +351,9 @@ tgt() { # LABEL VALUE TARGET OP
 		printf "  %-66s %8s  (target %s %s: %s)\n", l, v, op, t, m }'
 }
 tgt "time to solution eps 0 -> $eps_max, dcone 1 thread / LAMMPS damped" "$(ratio "${dtime[1]}" "$ldamp")" 0.05 "<="
+# both on the whole machine: LAMMPS on $lmp_ranks ranks, dcone on 2 threads (the
+# Newton factorization as two domains, docs/performance.md "Two domains")
+tgt "time to solution eps 0 -> $eps_max, dcone 2 threads / LAMMPS damped" "$(ratio "${dtime[2]:-}" "$ldamp")" 0.05 "<="
 tgt "damped MD per core, dcone 1 thread / LAMMPS 1 rank" "$(ratio "${mdrate[1]}" "${lrate[1]}")" 3 ">="
 tgt "force kernel, dcone 1 thread / LAMMPS 1 rank (whole MD step)" "$(ratio "$kern1" "${lrate[1]}")" 3 ">="
 tgt "force kernel, 2 threads / 1 thread" "$(ratio "$kern2" "$kern1")" 1.7 ">="

@@ -13,6 +13,7 @@ PACKAGES=(
 	cmake                # the build system (CMakeLists.txt, ctest)
 	pkg-config           # how CMake finds cJSON, inih, cmocka and PLplot
 	libsuitesparse-dev   # CHOLMOD: sparse Cholesky factorization for Newton steps
+	liblapack-dev        # LAPACK (dpotrf, dlauum): the dense separator of the two-thread factorization
 	libcjson-dev         # cJSON: JSON output (run summaries, per-step records)
 	libinih-dev          # inih: reads INI case files
 	libcmocka-dev        # cmocka: unit, physics and regression tests

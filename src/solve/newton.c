@@ -18,21 +18,48 @@
 
 #include "core/parallel.h"
 #include "dcone/minimize.h"
+#include "solve/split.h"
 
-struct dc_newton {
-	struct dc_hess H;
+/* One CHOLMOD factorization of the whole Hessian, with its own common so
+ * that two can run at once, one per thread. */
+struct whole {
 	cholmod_common cm;
 	cholmod_sparse *A;
 	cholmod_factor *L;
-	cholmod_dense *b, *X, *Y, *E;
+	cholmod_dense *X, *Y, *E;
+};
+
+struct dc_newton {
+	struct dc_hess H;
+	cholmod_common cm;      /* for b */
+	cholmod_dense *b;
+	struct whole wh[2];     /* wh[0]: without the split; both: a pair (below) */
+	int nwhole;             /* 0, 1 or 2 of wh in use */
+	struct dc_split *split; /* two domains on two threads (split.h), or NULL */
+	int holder;             /* the positive definite factor: 0, 1 (wh), 2 (split) */
 	double *f, *xt, *ft;    /* 3n */
 	double *x0;             /* 3n: the starting point (max_travel) */
 	double lam_last;        /* last shift that worked (0 if none needed) */
-	int have_factor;        /* L holds a positive definite factorization */
+	int prev_shifted;       /* the last factorization needed a shift */
+	int have_factor;        /* a positive definite factorization is held */
 	double lam_factor;      /* of H + lam_factor I */
 	struct dc_newton_times t;  /* of the current minimization */
 	unsigned long rng;      /* for the inverse-iteration start vector */
+	int threads;            /* the model's threads */
 };
+
+/* Two threads factorize the Hessian as two domains and their separator
+ * (split.h) from this many free particles on.  The default sheet (5,045
+ * free particles) splits into 2 x 7,419 dofs and a separator of 300:
+ * docs/performance.md, "Two domains on two threads". */
+enum { SPLIT_MIN_FREE = 2000 };
+
+/* With the split, the shifts that are likely to fail (below) are tried two
+ * at a time as whole factorizations, one per thread: a failed whole
+ * factorization stops at its first non-positive pivot, a failed split one
+ * waits for the other domain.  Only while two whole factors fit in this
+ * many bytes. */
+#define PAIR_MAX_BYTES 2e9
 
 const char *dc_min_outcome_name(enum dc_min_outcome o)
 {
@@ -68,6 +95,57 @@ void dc_newton_defaults(struct dc_newton_opts *o)
 	o->max_travel = 0.0;
 }
 
+static void whole_free(struct whole *h)
+{
+	cholmod_free_factor(&h->L, &h->cm);
+	cholmod_free_sparse(&h->A, &h->cm);
+	cholmod_free_dense(&h->X, &h->cm);
+	cholmod_free_dense(&h->Y, &h->cm);
+	cholmod_free_dense(&h->E, &h->cm);
+	cholmod_finish(&h->cm);
+}
+
+/* The whole Hessian's pattern and its symbolic analysis, in h. */
+static int whole_init(struct whole *h, const struct dc_hess *H, char *err)
+{
+	cholmod_start(&h->cm);
+	dc_cholmod_settings(&h->cm);
+	h->A = cholmod_allocate_sparse((size_t)H->ncol, (size_t)H->ncol, (size_t)H->nnz,
+	                               1, 1, 1, CHOLMOD_REAL, &h->cm);
+	if (!h->A) {
+		snprintf(err, DC_ERRLEN, "out of memory for the Newton workspace");
+		return DC_ENOMEM;
+	}
+	int *Ap = h->A->p, *Ai = h->A->i;
+	for (int c = 0; c <= H->ncol; c++)
+		Ap[c] = (int)H->colp[c];
+	for (long k = 0; k < H->nnz; k++)
+		Ai[k] = H->rowi[k];
+	struct dc_par_saved lv = dc_par_serial_begin();
+	h->L = cholmod_analyze(h->A, &h->cm);
+	if (!h->L) {
+		/* a CHOLMOD built without METIS: its default choice */
+		h->cm.nmethods = 0;
+		h->L = cholmod_analyze(h->A, &h->cm);
+	}
+	dc_par_serial_end(lv);
+	if (!h->L) {
+		snprintf(err, DC_ERRLEN, "CHOLMOD could not analyse the Hessian pattern (status %d)",
+		         h->cm.status);
+		return DC_ESOLVER;
+	}
+	return DC_OK;
+}
+
+static double factor_bytes(const struct whole *h)
+{
+	const cholmod_factor *L = h->L;
+	if (L->is_super)
+		return (double)L->xsize * sizeof(double) + (double)L->ssize * sizeof(int) +
+		       (double)L->nsuper * 4.0 * sizeof(int);
+	return h->cm.lnz * (sizeof(double) + sizeof(int)) + (double)L->n * 4.0 * sizeof(int);
+}
+
 int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
 {
 	struct dc_newton *w = calloc(1, sizeof *w);
@@ -81,62 +159,46 @@ int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
 		return rc;
 	}
 	cholmod_start(&w->cm);
-	w->cm.quick_return_if_not_posdef = 1;
-	w->cm.print = 0;
 	const struct dc_hess *H = &w->H;
-	w->A = cholmod_allocate_sparse((size_t)H->ncol, (size_t)H->ncol, (size_t)H->nnz,
-	                               1, 1, 1, CHOLMOD_REAL, &w->cm);
 	size_t n3 = 3 * (size_t)m->sheet->n;
 	w->f = malloc(n3 * sizeof *w->f);
 	w->xt = malloc(n3 * sizeof *w->xt);
 	w->ft = malloc(n3 * sizeof *w->ft);
 	w->x0 = malloc(n3 * sizeof *w->x0);
 	w->b = cholmod_zeros((size_t)H->ncol, 1, CHOLMOD_REAL, &w->cm);
-	if (!w->A || !w->f || !w->xt || !w->ft || !w->x0 || !w->b) {
+	if (!w->f || !w->xt || !w->ft || !w->x0 || !w->b) {
 		dc_newton_destroy(w);
 		snprintf(err, DC_ERRLEN, "out of memory for the Newton workspace");
 		return DC_ENOMEM;
 	}
-	int *Ap = w->A->p, *Ai = w->A->i;
-	for (int c = 0; c <= H->ncol; c++)
-		Ap[c] = (int)H->colp[c];
-	for (long k = 0; k < H->nnz; k++)
-		Ai[k] = H->rowi[k];
-	struct dc_par_saved lv = dc_par_serial_begin();
-	/* METIS nested dissection: on the default sheet (15,138 free dofs) it
-	 * gives L 2.70e6 nonzeros and 0.71 GFlop per factorization, against
-	 * 3.02e6 and 1.03 GFlop with CHOLMOD's default choice (AMD), and a
-	 * factorization 28 % faster (55 against 76 ms CPU, supernodal; the
-	 * simplicial factorization takes 280-440 ms).  A CHOLMOD built without
-	 * METIS falls back to its default. */
-	w->cm.nmethods = 1;
-	w->cm.method[0].ordering = CHOLMOD_METIS;
-	/* Relaxed amalgamation coarser than CHOLMOD's default (nrelax 4, 16,
-	 * 48; zrelax 0.8, 0.1, 0.05): bigger supernodes with a few explicit
-	 * zeros, which the dense kernels run faster than they cost.  Measured
-	 * on eps 0 -> 0.35 of the default experiment (955 factorizations, the
-	 * same iterates, forces within 1.5e-13): factorizations 60.0-60.2 s ->
-	 * 51.2-52.7 s; the factor takes 5,235 B per particle against 4,579.
-	 * Coarser still (16, 64, 256; 0.9, 0.5, 0.2) was slower. */
-	w->cm.nrelax[0] = 8;
-	w->cm.nrelax[1] = 32;
-	w->cm.nrelax[2] = 96;
-	w->cm.zrelax[0] = 0.9;
-	w->cm.zrelax[1] = 0.3;
-	w->cm.zrelax[2] = 0.1;
-	w->L = cholmod_analyze(w->A, &w->cm);
-	if (!w->L) {
-		w->cm.nmethods = 0;
-		w->L = cholmod_analyze(w->A, &w->cm);
-	}
-	dc_par_serial_end(lv);
-	if (!w->L) {
-		dc_newton_destroy(w);
-		snprintf(err, DC_ERRLEN, "CHOLMOD could not analyse the Hessian pattern (status %d)",
-		         w->cm.status);
-		return DC_ESOLVER;
-	}
 	w->rng = 88172645463325252UL;
+	w->threads = dc_model_eval_threads(m);
+	if (w->threads >= 2 && H->nfree >= SPLIT_MIN_FREE) {
+		/* a sheet that cannot be split is factorized whole */
+		char e2[DC_ERRLEN];
+		rc = dc_split_create(&w->split, H, e2);
+		if (rc == DC_ENOMEM) {
+			dc_newton_destroy(w);
+			snprintf(err, DC_ERRLEN, "%s", e2);
+			return rc;
+		}
+	}
+	w->nwhole = 1;
+	rc = whole_init(&w->wh[0], H, err);
+	if (rc == DC_OK && w->split) {
+		if (2.0 * factor_bytes(&w->wh[0]) <= PAIR_MAX_BYTES) {
+			w->nwhole = 2;
+			rc = whole_init(&w->wh[1], H, err);
+		} else {
+			whole_free(&w->wh[0]);
+			memset(&w->wh[0], 0, sizeof w->wh[0]);
+			w->nwhole = 0;
+		}
+	}
+	if (rc != DC_OK) {
+		dc_newton_destroy(w);
+		return rc;
+	}
 	*wp = w;
 	return DC_OK;
 }
@@ -145,12 +207,10 @@ void dc_newton_destroy(struct dc_newton *w)
 {
 	if (!w)
 		return;
-	cholmod_free_factor(&w->L, &w->cm);
-	cholmod_free_sparse(&w->A, &w->cm);
+	dc_split_destroy(w->split);
+	for (int k = 0; k < w->nwhole; k++)
+		whole_free(&w->wh[k]);
 	cholmod_free_dense(&w->b, &w->cm);
-	cholmod_free_dense(&w->X, &w->cm);
-	cholmod_free_dense(&w->Y, &w->cm);
-	cholmod_free_dense(&w->E, &w->cm);
 	cholmod_finish(&w->cm);
 	dc_hess_free(&w->H);
 	free(w->f);
@@ -180,24 +240,54 @@ static void hessian(struct dc_newton *w, const struct dc_model *m, const double 
 	w->t.n_hessian++;
 }
 
-/* Factorizes H + lam I.  1: positive definite, 0: not, -1: failure. */
-static int factor(struct dc_newton *w, double lam)
+/* Factorizes H + lam I into wh[k] on the calling thread.  1: positive
+ * definite, 0: not, -1: failure. */
+static int whole_factor(struct whole *h, const struct dc_hess *H, double lam)
 {
 	double beta[2] = { lam, 0.0 };
-	double t0 = dc_now_seconds();
-	memcpy(w->A->x, w->H.val, (size_t)w->H.nnz * sizeof(double));
-	struct dc_par_saved lv = dc_par_serial_begin();
-	int ok = cholmod_factorize_p(w->A, beta, NULL, 0, w->L, &w->cm);
-	dc_par_serial_end(lv);
-	w->t.factor += dc_now_seconds() - t0;
-	w->have_factor = 0;
-	if (w->cm.status == CHOLMOD_NOT_POSDEF)
+	memcpy(h->A->x, H->val, (size_t)H->nnz * sizeof(double));
+	int ok = cholmod_factorize_p(h->A, beta, NULL, 0, h->L, &h->cm);
+	if (h->cm.status == CHOLMOD_NOT_POSDEF)
 		return 0;
-	if (!ok || w->cm.status < CHOLMOD_OK)
+	if (!ok || h->cm.status < CHOLMOD_OK)
 		return -1;
-	w->have_factor = w->L->minor == w->L->n;
+	return h->L->minor == h->L->n;
+}
+
+/* Factorizes H + lam I (the split if there is one).  1: positive definite,
+ * 0: not, -1: failure. */
+static int factor(struct dc_newton *w, double lam)
+{
+	double t0 = dc_now_seconds();
+	int pd;
+	if (w->split) {
+		pd = dc_split_factor(w->split, w->H.val, lam, w->threads);
+		w->holder = 2;
+	} else {
+		struct dc_par_saved lv = dc_par_serial_begin();
+		pd = whole_factor(&w->wh[0], &w->H, lam);
+		dc_par_serial_end(lv);
+		w->holder = 0;
+	}
+	w->t.factor += dc_now_seconds() - t0;
+	w->have_factor = pd == 1;
 	w->lam_factor = lam;
-	return w->have_factor;
+	return pd;
+}
+
+/* Factorizes H + la I and H + lb I at once, one whole factorization per
+ * thread; pd[0], pd[1] as factor's.  The positive definite one of la
+ * first, else of lb, is then the factor held. */
+static void factor_pair(struct dc_newton *w, double la, double lb, int pd[2])
+{
+	double t0 = dc_now_seconds();
+#pragma omp parallel for num_threads(2) schedule(static, 1)
+	for (int k = 0; k < 2; k++)
+		pd[k] = whole_factor(&w->wh[k], &w->H, k ? lb : la);
+	w->t.factor += dc_now_seconds() - t0;
+	w->have_factor = pd[0] == 1 || pd[1] == 1;
+	w->holder = pd[0] == 1 ? 0 : 1;
+	w->lam_factor = pd[0] == 1 ? la : lb;
 }
 
 static double mean_diag(const struct dc_hess *H)
@@ -209,47 +299,84 @@ static double mean_diag(const struct dc_hess *H)
 	return s / (3.0 * H->nfree);
 }
 
-/* Factorizes H (assembled), shifting if needed; returns the shift used in
- * *lam, 1 on success, -1 on solver failure. */
+/* Factorizes H (assembled), shifting if needed: the shifts tried are 0,
+ * then l, 10 l, 100 l, ... (l = max(lam_last / 10, 1e-8 of the mean
+ * diagonal)), and the first positive definite one is taken.  Returns it
+ * in *lam, 1 on success, -1 on solver failure.
+ *
+ * With a pair of whole factors (two threads, the split), two consecutive
+ * shifts of that sequence are tried at once where the first is likely to
+ * fail, and the first positive definite of the two is taken: the shift
+ * one at a time would take.  Likely to fail, measured on eps 0 -> 0.35 of
+ * the default experiment: the shift 0 after a factorization that needed a
+ * shift (95 of 128 failed; after one that did not, 33 of 735), and the
+ * first shift l (92 of 122). */
 static int factor_shifted(struct dc_newton *w, double *lam, int *nfact)
 {
-	int pd = factor(w, 0.0);
-	(*nfact)++;
-	if (pd < 0)
-		return -1;
-	if (pd == 1) {
-		*lam = 0.0;
-		w->lam_last *= 0.1;
-		return 1;
-	}
-	double d = mean_diag(&w->H);
-	double l = fmax(w->lam_last * 0.1, 1e-8 * d);
-	for (int tries = 0; tries < 40; tries++, l *= 10.0) {
-		pd = factor(w, l);
-		(*nfact)++;
-		if (pd < 0)
-			return -1;
-		if (pd == 1) {
-			*lam = l;
-			w->lam_last = l;
-			return 1;
+	enum { NSHIFT = 41 };
+	double shift[NSHIFT];
+	shift[0] = 0.0;
+	shift[1] = fmax(w->lam_last * 0.1, 1e-8 * mean_diag(&w->H));
+	for (int k = 2; k < NSHIFT; k++)
+		shift[k] = shift[k - 1] * 10.0;
+	int pd = 0;
+	for (int k = 0; k < NSHIFT && pd != 1;) {
+		if (w->nwhole == 2 && k + 1 < NSHIFT && (k == 0 ? w->prev_shifted : k == 1)) {
+			int p2[2];
+			factor_pair(w, shift[k], shift[k + 1], p2);
+			*nfact += 2;
+			if (p2[0] < 0 || p2[1] < 0)
+				return -1;
+			pd = p2[0] == 1 || p2[1] == 1;
+			k += 2;
+		} else {
+			pd = factor(w, shift[k]);
+			(*nfact)++;
+			if (pd < 0)
+				return -1;
+			k++;
 		}
 	}
-	return -1;
+	if (pd != 1)
+		return -1;
+	*lam = w->lam_factor;
+	if (*lam == 0.0)
+		w->lam_last *= 0.1;
+	else
+		w->lam_last = *lam;
+	w->prev_shifted = *lam > 0.0;
+	return 1;
 }
 
-/* b = (H + lam I)^-1 b, in place, with the current factor. */
+/* b = (H + lam I)^-1 b, in place, with the factor held. */
 static int solve(struct dc_newton *w)
 {
 	double t0 = dc_now_seconds();
-	struct dc_par_saved lv = dc_par_serial_begin();
-	int ok = cholmod_solve2(CHOLMOD_A, w->L, w->b, NULL, &w->X, NULL, &w->Y, &w->E, &w->cm);
-	dc_par_serial_end(lv);
-	if (ok)
-		memcpy(w->b->x, w->X->x, (size_t)w->H.ncol * sizeof(double));
+	int rc;
+	if (w->holder == 2) {
+		rc = dc_split_solve(w->split, w->b->x, w->threads);
+	} else {
+		struct whole *h = &w->wh[w->holder];
+		struct dc_par_saved lv = dc_par_serial_begin();
+		int ok = cholmod_solve2(CHOLMOD_A, h->L, w->b, NULL, &h->X, NULL, &h->Y, &h->E,
+		                        &h->cm);
+		dc_par_serial_end(lv);
+		if (ok)
+			memcpy(w->b->x, h->X->x, (size_t)w->H.ncol * sizeof(double));
+		rc = ok ? 0 : -1;
+	}
 	w->t.solve += dc_now_seconds() - t0;
 	w->t.n_solve++;
-	return ok ? 0 : -1;
+	return rc;
+}
+
+/* Which factorization failed and CHOLMOD's status there, for a message. */
+static void solver_status(const struct dc_newton *w, char *buf, size_t len)
+{
+	if (w->holder == 2)
+		snprintf(buf, len, "the two-domain factorization");
+	else
+		snprintf(buf, len, "status %d", w->wh[w->holder].cm.status);
 }
 
 /* y = H v with H the assembled (unshifted) upper-triangle matrix. */
@@ -349,26 +476,33 @@ static double neg_curvature(struct dc_newton *w, double *dir, double *tmp)
 void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info)
 {
 	const struct dc_hess *H = &w->H;
-	const cholmod_factor *L = w->L;
 	memset(info, 0, sizeof *info);
 	info->ndof = H->ncol;
 	info->nnz_hessian = H->nnz;
-	info->nnz_factor = w->cm.lnz;
-	info->flops_factor = w->cm.fl;
 	/* H: colp, rowi, val, base, isdiag, slots, dof/part; CHOLMOD's A */
 	info->bytes_hessian = (double)H->nnz * (sizeof *H->rowi + sizeof *H->val) * 2.0 +
 	                      (double)H->ncol * sizeof *H->colp * 2.0 +
 	                      (double)H->nblock * (3.0 * sizeof *H->base + 1.0) +
 	                      (double)H->n * 2.0 * sizeof(int);
-	if (L->is_super)
-		info->bytes_factor = (double)L->xsize * sizeof(double) +
-		                     (double)L->ssize * sizeof(int) +
-		                     (double)L->nsuper * 4.0 * sizeof(int);
-	else
-		info->bytes_factor = w->cm.lnz * (sizeof(double) + sizeof(int)) +
-		                     (double)L->n * 4.0 * sizeof(int);
-	info->supernodal = L->is_super;
-	info->ordering = L->ordering;
+	for (int k = 0; k < w->nwhole; k++)
+		info->bytes_factor += factor_bytes(&w->wh[k]);
+	if (w->split) {
+		struct dc_split_info si;
+		dc_split_info(w->split, &si);
+		info->nnz_factor = si.nnz_factor;
+		info->flops_factor = si.flops_factor;
+		info->bytes_factor += si.bytes_factor;
+		info->supernodal = 1;
+		info->ordering = CHOLMOD_METIS;
+		info->split = 1;
+		memcpy(info->split_ndof, si.ndof, sizeof si.ndof);
+		return;
+	}
+	const struct whole *h = &w->wh[0];
+	info->nnz_factor = h->cm.lnz;
+	info->flops_factor = h->cm.fl;
+	info->supernodal = h->L->is_super;
+	info->ordering = h->L->ordering;
 }
 
 int dc_newton_is_stable(struct dc_newton *w, const struct dc_model *m, const double *x)
@@ -396,8 +530,8 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 	}
 	struct dc_energy e, et;
 	int escapes = 0;
-	/* fresh: w->L is the factorization of the Hessian at x (this
-	 * iteration's); reuse: w->L, of an earlier x, may serve for the next
+	/* fresh: the factor held is the Hessian's at x (this iteration's);
+	 * reuse: the factor held, of an earlier x, may serve for the next
 	 * step (a chord step), which the previous step's contraction decides */
 	int fresh = 0, reuse = o->reuse && w->have_factor;
 	memset(&w->t, 0, sizeof w->t);
@@ -424,8 +558,9 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			double lam = 0.0;
 			if (factor_shifted(w, &lam, &r->factorizations) < 0) {
 				r->outcome = DC_MIN_SOLVER;
-				snprintf(err, DC_ERRLEN, "CHOLMOD factorization failed (status %d)",
-				         w->cm.status);
+				char st[64];
+				solver_status(w, st, sizeof st);
+				snprintf(err, DC_ERRLEN, "CHOLMOD factorization failed (%s)", st);
 				break;
 			}
 			fresh = 1;
@@ -488,7 +623,9 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		gather(H, w->f, w->b->x);
 		if (solve(w) < 0) {
 			r->outcome = DC_MIN_SOLVER;
-			snprintf(err, DC_ERRLEN, "CHOLMOD solve failed (status %d)", w->cm.status);
+			char st[64];
+			solver_status(w, st, sizeof st);
+			snprintf(err, DC_ERRLEN, "CHOLMOD solve failed (%s)", st);
 			break;
 		}
 		memcpy(p, w->b->x, (size_t)nc * sizeof *p);
