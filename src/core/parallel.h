@@ -38,7 +38,14 @@ enum {
  * for, which OpenBLAS, called by CHOLMOD, reads: with max-active-levels 0
  * alone, threads = 2 did not finish those 63 factorizations in minutes) and
  * returns what dc_par_serial_end restores.  The kernels outside these
- * brackets use the threads. */
+ * brackets use the threads.
+ *
+ * Two CHOLMOD calls at once, one per thread (src/solve/split.c, the pairs
+ * of src/solve/newton.c), go between dc_par_pair_begin and dc_par_pair_end:
+ * max-active-levels 1 makes their two-thread region the only active one,
+ * so the regions CHOLMOD and OpenBLAS open inside it run on their thread
+ * alone (OpenBLAS also runs serially when omp_in_parallel()), whatever
+ * OMP_MAX_ACTIVE_LEVELS says. */
 
 /* A function whose loops must stay scalar (GCC's optimize attribute; other
  * compilers decide for themselves). */
@@ -65,6 +72,16 @@ static inline void dc_par_serial_end(struct dc_par_saved old)
 	omp_set_max_active_levels(old.levels);
 	omp_set_num_threads(old.threads);
 }
+static inline struct dc_par_saved dc_par_pair_begin(void)
+{
+	struct dc_par_saved old = { omp_get_max_active_levels(), omp_get_max_threads() };
+	omp_set_max_active_levels(1);
+	return old;
+}
+static inline void dc_par_pair_end(struct dc_par_saved old)
+{
+	omp_set_max_active_levels(old.levels);
+}
 #else
 struct dc_par_saved {
 	int unused;
@@ -74,6 +91,14 @@ static inline struct dc_par_saved dc_par_serial_begin(void)
 	return (struct dc_par_saved){ 0 };
 }
 static inline void dc_par_serial_end(struct dc_par_saved old)
+{
+	(void)old;
+}
+static inline struct dc_par_saved dc_par_pair_begin(void)
+{
+	return (struct dc_par_saved){ 0 };
+}
+static inline void dc_par_pair_end(struct dc_par_saved old)
 {
 	(void)old;
 }

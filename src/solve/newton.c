@@ -281,9 +281,11 @@ static int factor(struct dc_newton *w, double lam)
 static void factor_pair(struct dc_newton *w, double la, double lb, int pd[2])
 {
 	double t0 = dc_now_seconds();
+	struct dc_par_saved lv = dc_par_pair_begin();
 #pragma omp parallel for num_threads(2) schedule(static, 1)
 	for (int k = 0; k < 2; k++)
 		pd[k] = whole_factor(&w->wh[k], &w->H, k ? lb : la);
+	dc_par_pair_end(lv);
 	w->t.factor += dc_now_seconds() - t0;
 	w->have_factor = pd[0] == 1 || pd[1] == 1;
 	w->holder = pd[0] == 1 ? 0 : 1;

@@ -409,9 +409,11 @@ int dc_split_factor(struct dc_split *s, const double *val, double lam, int threa
 			g = s->rowsum[a];
 	s->c = g > 0.0 ? 2.0 * g : 1.0;
 	if (threads >= 2) {
+		struct dc_par_saved lv = dc_par_pair_begin();
 #pragma omp parallel for num_threads(2) schedule(static, 1)
 		for (int i = 0; i < 2; i++)
 			domain_factor(&s->d[i], val, lam, s->c, ns);
+		dc_par_pair_end(lv);
 	} else {
 		struct dc_par_saved lv = dc_par_serial_begin();
 		for (int i = 0; i < 2; i++)
@@ -495,9 +497,11 @@ int dc_split_solve(struct dc_split *s, double *b, int threads)
 	int fail = 0;
 	struct dc_par_saved lv;
 	if (threads >= 2) {
+		lv = dc_par_pair_begin();
 #pragma omp parallel for num_threads(2) schedule(static, 1) reduction(| : fail)
 		for (int i = 0; i < 2; i++)
 			fail |= domain_forward(&s->d[i], b, i ? r2 : r1, ns) != 0;
+		dc_par_pair_end(lv);
 	} else {
 		lv = dc_par_serial_begin();
 		for (int i = 0; i < 2; i++)
@@ -516,9 +520,11 @@ int dc_split_solve(struct dc_split *s, double *b, int threads)
 	if (info != 0)
 		return -1;
 	if (threads >= 2) {
+		lv = dc_par_pair_begin();
 #pragma omp parallel for num_threads(2) schedule(static, 1) reduction(| : fail)
 		for (int i = 0; i < 2; i++)
 			fail |= domain_back(&s->d[i], s->rs, i ? r2 : r1, b, ns) != 0;
+		dc_par_pair_end(lv);
 	} else {
 		lv = dc_par_serial_begin();
 		for (int i = 0; i < 2; i++)
