@@ -98,7 +98,6 @@ struct dc_newton_info {
 	int supernodal;        /* 1: supernodal factor, 0: simplicial */
 	int ordering;          /* CHOLMOD's ordering (CHOLMOD_METIS = 3, AMD = 2) */
 	int split;             /* 1: two domains and a separator (two threads) */
-	int split_ndof[3];     /* their dofs: domain 1, domain 2, separator */
 };
 void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info);
 

@@ -49,7 +49,7 @@ struct dc_newton {
 };
 
 /* Two threads factorize the Hessian as two domains and their separator
- * (split.h) from this many free particles on.  The default sheet (5,045
+ * (split.h) from this many free particles on.  The default sheet (5,046
  * free particles) splits into 2 x 7,419 dofs and a separator of 300:
  * docs/performance.md, "Two domains on two threads". */
 enum { SPLIT_MIN_FREE = 2000 };
@@ -137,15 +137,6 @@ static int whole_init(struct whole *h, const struct dc_hess *H, char *err)
 	return DC_OK;
 }
 
-static double factor_bytes(const struct whole *h)
-{
-	const cholmod_factor *L = h->L;
-	if (L->is_super)
-		return (double)L->xsize * sizeof(double) + (double)L->ssize * sizeof(int) +
-		       (double)L->nsuper * 4.0 * sizeof(int);
-	return h->cm.lnz * (sizeof(double) + sizeof(int)) + (double)L->n * 4.0 * sizeof(int);
-}
-
 int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
 {
 	struct dc_newton *w = calloc(1, sizeof *w);
@@ -186,7 +177,7 @@ int dc_newton_create(struct dc_newton **wp, const struct dc_model *m, char *err)
 	w->nwhole = 1;
 	rc = whole_init(&w->wh[0], H, err);
 	if (rc == DC_OK && w->split) {
-		if (2.0 * factor_bytes(&w->wh[0]) <= PAIR_MAX_BYTES) {
+		if (2.0 * dc_cholmod_factor_bytes(w->wh[0].L, w->wh[0].cm.lnz) <= PAIR_MAX_BYTES) {
 			w->nwhole = 2;
 			rc = whole_init(&w->wh[1], H, err);
 		} else {
@@ -487,7 +478,7 @@ void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info)
 	                      (double)H->nblock * (3.0 * sizeof *H->base + 1.0) +
 	                      (double)H->n * 2.0 * sizeof(int);
 	for (int k = 0; k < w->nwhole; k++)
-		info->bytes_factor += factor_bytes(&w->wh[k]);
+		info->bytes_factor += dc_cholmod_factor_bytes(w->wh[k].L, w->wh[k].cm.lnz);
 	if (w->split) {
 		struct dc_split_info si;
 		dc_split_info(w->split, &si);
@@ -497,7 +488,6 @@ void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info)
 		info->supernodal = 1;
 		info->ordering = CHOLMOD_METIS;
 		info->split = 1;
-		memcpy(info->split_ndof, si.ndof, sizeof si.ndof);
 		return;
 	}
 	const struct whole *h = &w->wh[0];

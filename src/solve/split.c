@@ -39,7 +39,7 @@ struct domain {
 };
 
 struct dc_split {
-	int ncol, ns;
+	int ns;
 	struct domain d[2];
 	int *sglob;      /* ns: dof of A of each separator position */
 	long nss;        /* entries of H inside the separator block */
@@ -48,7 +48,6 @@ struct dc_split {
 	double *S;       /* ns x ns: J S J, upper, then its Cholesky factor */
 	double *rs;      /* ns: right-hand side / solution on the separator */
 	double *rowsum;  /* ns: Gershgorin sums of |ASS| */
-	double c;        /* the border's diagonal of the last factorization */
 	int have;        /* S holds a positive definite factorization */
 };
 
@@ -77,6 +76,14 @@ void dc_cholmod_settings(cholmod_common *cm)
 	cm->zrelax[0] = 0.9;
 	cm->zrelax[1] = 0.3;
 	cm->zrelax[2] = 0.1;
+}
+
+double dc_cholmod_factor_bytes(const cholmod_factor *L, double lnz)
+{
+	if (L->is_super)
+		return (double)L->xsize * sizeof(double) + (double)L->ssize * sizeof(int) +
+		       (double)L->nsuper * 4.0 * sizeof(int);
+	return lnz * (sizeof(double) + sizeof(int)) + (double)L->n * 4.0 * sizeof(int);
 }
 
 static void domain_free(struct domain *d)
@@ -253,7 +260,6 @@ int dc_split_create(struct dc_split **sp, const struct dc_hess *H, char *err)
 		rc = DC_ENOMEM;
 		goto out;
 	}
-	s->ncol = H->ncol;
 	/* the block graph: column 3q + 2 holds every block row r <= q */
 	long ne = 0;
 	for (int q = 0; q < nf; q++)
@@ -391,64 +397,6 @@ static void domain_factor(struct domain *d, const double *val, double lam, doubl
 	d->pd = info == 0 ? 1 : -1;
 }
 
-int dc_split_factor(struct dc_split *s, const double *val, double lam, int threads)
-{
-	const int ns = s->ns;
-	s->have = 0;
-	/* c: twice the Gershgorin bound of ASS */
-	memset(s->rowsum, 0, (size_t)ns * sizeof *s->rowsum);
-	for (long t = 0; t < s->nss; t++) {
-		double a = fabs(val[s->ss_src[t]]);
-		s->rowsum[s->ss_r[t]] += a;
-		if (s->ss_r[t] != s->ss_c[t])
-			s->rowsum[s->ss_c[t]] += a;
-	}
-	double g = 0.0;
-	for (int a = 0; a < ns; a++)
-		if (s->rowsum[a] > g)
-			g = s->rowsum[a];
-	s->c = g > 0.0 ? 2.0 * g : 1.0;
-	if (threads >= 2) {
-		struct dc_par_saved lv = dc_par_pair_begin();
-#pragma omp parallel for num_threads(2) schedule(static, 1)
-		for (int i = 0; i < 2; i++)
-			domain_factor(&s->d[i], val, lam, s->c, ns);
-		dc_par_pair_end(lv);
-	} else {
-		struct dc_par_saved lv = dc_par_serial_begin();
-		for (int i = 0; i < 2; i++)
-			domain_factor(&s->d[i], val, lam, s->c, ns);
-		dc_par_serial_end(lv);
-	}
-	for (int i = 0; i < 2; i++)
-		if (s->d[i].pd < 0)
-			return -1;
-	for (int i = 0; i < 2; i++)
-		if (s->d[i].pd == 0)
-			return 0;
-	/* J S J = J ASS J + lam - sum_i (c + lam - U_i U_i') (upper) */
-	double *S = s->S;
-	for (size_t k = 0; k < (size_t)ns * ns; k++)
-		S[k] = s->d[0].P[k] + s->d[1].P[k];
-	for (int a = 0; a < ns; a++)
-		S[a + (size_t)ns * a] += lam - 2.0 * (s->c + lam);
-	for (long t = 0; t < s->nss; t++) {
-		/* ASS(r, c) with r <= c: reversed, row ns-1-c <= column ns-1-r */
-		int rb = ns - 1 - s->ss_c[t], cb = ns - 1 - s->ss_r[t];
-		S[rb + (size_t)ns * cb] += val[s->ss_src[t]];
-	}
-	int info = 0;
-	struct dc_par_saved lv = dc_par_serial_begin();
-	dpotrf_("U", &ns, S, &ns, &info);
-	dc_par_serial_end(lv);
-	if (info < 0)
-		return -1;
-	if (info > 0)
-		return 0;
-	s->have = 1;
-	return 1;
-}
-
 /* Forward substitution in domain d: v = [b_d; 0] in factor order, solved
  * with L; adds U w_S (= J L_SS w_S) into rs. */
 static int domain_forward(struct domain *d, const double *b, double *rs, int ns)
@@ -488,50 +436,118 @@ static int domain_back(struct domain *d, const double *xs, double *t, double *x,
 	return 0;
 }
 
+/* What both domains do at once (both_domains): factorize (val, lam, c),
+ * substitute forward from b into their P, or back from rs into x. */
+enum task { FACTOR, FORWARD, BACK };
+struct task_args {
+	enum task what;
+	const double *val;
+	double lam, c;
+	const double *b;
+	double *x;
+};
+
+/* Domain i's part of the task; nonzero on a solver failure. */
+static int domain_task(struct dc_split *s, int i, const struct task_args *a)
+{
+	struct domain *d = &s->d[i];
+	switch (a->what) {
+	case FACTOR:
+		domain_factor(d, a->val, a->lam, a->c, s->ns);
+		return d->pd < 0;
+	case FORWARD:
+		return domain_forward(d, a->b, d->P, s->ns) != 0;
+	case BACK:
+		return domain_back(d, s->rs, d->P, a->x, s->ns) != 0;
+	}
+	return 1;
+}
+
+/* The task for both domains: at once on two threads when threads >= 2
+ * (dc_par_pair_begin: each CHOLMOD call on its own thread), else one after
+ * the other on the calling thread.  Nonzero if either failed. */
+static int both_domains(struct dc_split *s, int threads, const struct task_args *a)
+{
+	int fail = 0;
+	if (threads >= 2) {
+		struct dc_par_saved lv = dc_par_pair_begin();
+#pragma omp parallel for num_threads(2) schedule(static, 1) reduction(| : fail)
+		for (int i = 0; i < 2; i++)
+			fail |= domain_task(s, i, a);
+		dc_par_pair_end(lv);
+	} else {
+		struct dc_par_saved lv = dc_par_serial_begin();
+		for (int i = 0; i < 2; i++)
+			fail |= domain_task(s, i, a);
+		dc_par_serial_end(lv);
+	}
+	return fail;
+}
+
+int dc_split_factor(struct dc_split *s, const double *val, double lam, int threads)
+{
+	const int ns = s->ns;
+	s->have = 0;
+	/* c: twice the Gershgorin bound of ASS */
+	memset(s->rowsum, 0, (size_t)ns * sizeof *s->rowsum);
+	for (long t = 0; t < s->nss; t++) {
+		double a = fabs(val[s->ss_src[t]]);
+		s->rowsum[s->ss_r[t]] += a;
+		if (s->ss_r[t] != s->ss_c[t])
+			s->rowsum[s->ss_c[t]] += a;
+	}
+	double g = 0.0;
+	for (int a = 0; a < ns; a++)
+		if (s->rowsum[a] > g)
+			g = s->rowsum[a];
+	const double c = g > 0.0 ? 2.0 * g : 1.0;
+	const struct task_args fa = { .what = FACTOR, .val = val, .lam = lam, .c = c };
+	if (both_domains(s, threads, &fa))
+		return -1;
+	for (int i = 0; i < 2; i++)
+		if (s->d[i].pd == 0)
+			return 0;
+	/* J S J = J ASS J + lam - sum_i (c + lam - U_i U_i') (upper) */
+	double *S = s->S;
+	for (size_t k = 0; k < (size_t)ns * ns; k++)
+		S[k] = s->d[0].P[k] + s->d[1].P[k];
+	for (int a = 0; a < ns; a++)
+		S[a + (size_t)ns * a] += lam - 2.0 * (c + lam);
+	for (long t = 0; t < s->nss; t++) {
+		/* ASS(r, c) with r <= c: reversed, row ns-1-c <= column ns-1-r */
+		int rb = ns - 1 - s->ss_c[t], cb = ns - 1 - s->ss_r[t];
+		S[rb + (size_t)ns * cb] += val[s->ss_src[t]];
+	}
+	int info = 0;
+	struct dc_par_saved lv = dc_par_serial_begin();
+	dpotrf_("U", &ns, S, &ns, &info);
+	dc_par_serial_end(lv);
+	if (info < 0)
+		return -1;
+	if (info > 0)
+		return 0;
+	s->have = 1;
+	return 1;
+}
+
 int dc_split_solve(struct dc_split *s, double *b, int threads)
 {
 	if (!s->have)
 		return -1;
 	const int ns = s->ns;
-	double *r1 = s->d[0].P, *r2 = s->d[1].P; /* P is free until the next factorization */
-	int fail = 0;
-	struct dc_par_saved lv;
-	if (threads >= 2) {
-		lv = dc_par_pair_begin();
-#pragma omp parallel for num_threads(2) schedule(static, 1) reduction(| : fail)
-		for (int i = 0; i < 2; i++)
-			fail |= domain_forward(&s->d[i], b, i ? r2 : r1, ns) != 0;
-		dc_par_pair_end(lv);
-	} else {
-		lv = dc_par_serial_begin();
-		for (int i = 0; i < 2; i++)
-			fail |= domain_forward(&s->d[i], b, i ? r2 : r1, ns) != 0;
-		dc_par_serial_end(lv);
-	}
-	if (fail)
+	/* each domain's P is free until the next factorization */
+	const struct task_args fw = { .what = FORWARD, .b = b }, bk = { .what = BACK, .x = b };
+	if (both_domains(s, threads, &fw))
 		return -1;
+	const double *r1 = s->d[0].P, *r2 = s->d[1].P;
 	for (int a = 0; a < ns; a++)
 		s->rs[a] = b[s->sglob[ns - 1 - a]] + r1[a] + r2[a];
 	const int one = 1;
 	int info = 0;
-	lv = dc_par_serial_begin();
+	struct dc_par_saved lv = dc_par_serial_begin();
 	dpotrs_("U", &ns, &one, s->S, &ns, s->rs, &ns, &info);
 	dc_par_serial_end(lv);
-	if (info != 0)
-		return -1;
-	if (threads >= 2) {
-		lv = dc_par_pair_begin();
-#pragma omp parallel for num_threads(2) schedule(static, 1) reduction(| : fail)
-		for (int i = 0; i < 2; i++)
-			fail |= domain_back(&s->d[i], s->rs, i ? r2 : r1, b, ns) != 0;
-		dc_par_pair_end(lv);
-	} else {
-		lv = dc_par_serial_begin();
-		for (int i = 0; i < 2; i++)
-			fail |= domain_back(&s->d[i], s->rs, i ? r2 : r1, b, ns) != 0;
-		dc_par_serial_end(lv);
-	}
-	if (fail)
+	if (info != 0 || both_domains(s, threads, &bk))
 		return -1;
 	for (int a = 0; a < ns; a++)
 		b[s->sglob[ns - 1 - a]] = s->rs[a];
@@ -552,8 +568,6 @@ void dc_split_info(const struct dc_split *s, struct dc_split_info *info)
 		const struct domain *d = &s->d[i];
 		info->nnz_factor += d->cm.lnz;
 		info->flops_factor += d->cm.fl;
-		info->bytes_factor += (double)d->L->xsize * sizeof(double) +
-		                      (double)d->L->ssize * sizeof(int) +
-		                      (double)d->L->nsuper * 4.0 * sizeof(int);
+		info->bytes_factor += dc_cholmod_factor_bytes(d->L, d->cm.lnz);
 	}
 }

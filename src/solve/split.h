@@ -37,6 +37,11 @@
 struct cholmod_common_struct;
 void dc_cholmod_settings(struct cholmod_common_struct *cm);
 
+/* Bytes of a CHOLMOD factor's values and indices (lnz: its nonzeros, which
+ * a simplicial factor's size is counted from). */
+struct cholmod_factor_struct;
+double dc_cholmod_factor_bytes(const struct cholmod_factor_struct *L, double lnz);
+
 struct dc_split;
 
 /* Builds the split of H's pattern (H->colp, H->rowi: upper triangle, 3x3

@@ -3,6 +3,7 @@
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <cmocka.h>
@@ -189,4 +190,57 @@ int tu_hess_has(const struct dc_hess *H, int r, int c)
 			hi = mid - 1;
 	}
 	return 0;
+}
+
+double *tu_hess_dense(const struct dc_hess *H)
+{
+	const int nc = H->ncol;
+	double *A = calloc((size_t)nc * nc, sizeof *A);
+	assert_non_null(A);
+	for (int c = 0; c < nc; c++)
+		for (long k = H->colp[c]; k < H->colp[c + 1]; k++) {
+			const int r = H->rowi[k];
+			A[(size_t)r * nc + c] = H->val[k];
+			A[(size_t)c * nc + r] = H->val[k];
+		}
+	return A;
+}
+
+int tu_dense_cholesky(const double *A, double shift, int n, double *F)
+{
+	memcpy(F, A, (size_t)n * n * sizeof *F);
+	for (int j = 0; j < n; j++) {
+		double *Fj = F + (size_t)j * n;
+		double d = Fj[j] - shift;
+		for (int k = 0; k < j; k++)
+			d -= Fj[k] * Fj[k];
+		if (!(d > 0.0))
+			return -1;
+		d = sqrt(d);
+		Fj[j] = d;
+		for (int i = j + 1; i < n; i++) {
+			double *Fi = F + (size_t)i * n;
+			double s = Fi[j];
+			for (int k = 0; k < j; k++)
+				s -= Fi[k] * Fj[k];
+			Fi[j] = s / d;
+		}
+	}
+	return 0;
+}
+
+void tu_dense_chol_solve(const double *F, int n, double *b)
+{
+	for (int i = 0; i < n; i++) {
+		double s = b[i];
+		for (int k = 0; k < i; k++)
+			s -= F[(size_t)i * n + k] * b[k];
+		b[i] = s / F[(size_t)i * n + i];
+	}
+	for (int i = n - 1; i >= 0; i--) {
+		double s = b[i];
+		for (int k = i + 1; k < n; k++)
+			s -= F[(size_t)k * n + i] * b[k];
+		b[i] = s / F[(size_t)i * n + i];
+	}
 }

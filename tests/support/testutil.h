@@ -85,4 +85,13 @@ void tu_fd_force(tu_energy_fn fn, void *ctx, double *x, int k, double h, int n3,
 /* 1 if entry (r, c) of the full symmetric matrix is in H's pattern. */
 int tu_hess_has(const struct dc_hess *H, int r, int c);
 
+/* Dense linear algebra on the free dofs (test-sized problems only; n x n
+ * row-major).  tu_hess_dense: H (its upper triangle) as the full symmetric
+ * matrix, malloc'd.  tu_dense_cholesky: A - shift I = L L^T, L into the
+ * lower triangle of F; 0, or -1 if not positive definite.
+ * tu_dense_chol_solve: b = (L L^T)^-1 b with that F. */
+double *tu_hess_dense(const struct dc_hess *H);
+int tu_dense_cholesky(const double *A, double shift, int n, double *F);
+void tu_dense_chol_solve(const double *F, int n, double *b);
+
 #endif /* DCONE_TESTUTIL_H */

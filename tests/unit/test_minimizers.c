@@ -29,6 +29,7 @@
 #include <cmocka.h>
 
 #include "dcone/minimize.h"
+#include "testutil.h"
 
 static const double LIFT = 0.3;   /* clamp lift d [mm] */
 static const double FTOL = 1e-9;  /* both minimizers [N] */
@@ -110,60 +111,10 @@ static double *dense_hessian(const struct dc_model *m, const double *x, int *ncp
 	struct dc_hess H;
 	assert_int_equal(dc_hess_build(&H, m->sheet, m->fixed, err), DC_OK);
 	assert_int_equal(dc_model_hessian(m, x, &H), DC_OK);
-	const int nc = H.ncol;
-	double *A = calloc((size_t)nc * nc, sizeof *A);
-	assert_non_null(A);
-	for (int c = 0; c < nc; c++)
-		for (long k = H.colp[c]; k < H.colp[c + 1]; k++) {
-			const int r = H.rowi[k];
-			A[(size_t)r * nc + c] = H.val[k];
-			A[(size_t)c * nc + r] = H.val[k];
-		}
+	double *A = tu_hess_dense(&H);
+	*ncp = H.ncol;
 	dc_hess_free(&H);
-	*ncp = nc;
 	return A;
-}
-
-/* A - shift I = L L^T, L into the lower triangle of F.  0, or -1 if not
- * positive definite. */
-static int cholesky(const double *A, double shift, int n, double *F)
-{
-	memcpy(F, A, (size_t)n * n * sizeof *F);
-	for (int j = 0; j < n; j++) {
-		double *Fj = F + (size_t)j * n;
-		double d = Fj[j] - shift;
-		for (int k = 0; k < j; k++)
-			d -= Fj[k] * Fj[k];
-		if (!(d > 0.0))
-			return -1;
-		d = sqrt(d);
-		Fj[j] = d;
-		for (int i = j + 1; i < n; i++) {
-			double *Fi = F + (size_t)i * n;
-			double s = Fi[j];
-			for (int k = 0; k < j; k++)
-				s -= Fi[k] * Fj[k];
-			Fi[j] = s / d;
-		}
-	}
-	return 0;
-}
-
-/* b = (L L^T)^-1 b */
-static void chol_solve(const double *F, int n, double *b)
-{
-	for (int i = 0; i < n; i++) {
-		double s = b[i];
-		for (int k = 0; k < i; k++)
-			s -= F[(size_t)i * n + k] * b[k];
-		b[i] = s / F[(size_t)i * n + i];
-	}
-	for (int i = n - 1; i >= 0; i--) {
-		double s = b[i];
-		for (int k = i + 1; k < n; k++)
-			s -= F[(size_t)k * n + i] * b[k];
-		b[i] = s / F[(size_t)i * n + i];
-	}
 }
 
 static double dot(const double *a, const double *b, int n)
@@ -188,7 +139,7 @@ static double lambda_min_bound(const double *A, int n, double *F, double *G,
 	assert_non_null(v);
 	assert_non_null(Av);
 	double mu = 0.0;
-	if (cholesky(A, 0.0, n, F) != 0) {
+	if (tu_dense_cholesky(A, 0.0, n, F) != 0) {
 		*mu_out = NAN;
 		free(v);
 		free(Av);
@@ -197,7 +148,7 @@ static double lambda_min_bound(const double *A, int n, double *F, double *G,
 	for (int k = 0; k < n; k++)
 		v[k] = 1.0 + 0.5 * sin(1.7 * k);
 	for (int it = 0; it < 500; it++) {
-		chol_solve(F, n, v);
+		tu_dense_chol_solve(F, n, v);
 		const double nv = sqrt(dot(v, v, n));
 		for (int k = 0; k < n; k++)
 			v[k] /= nv;
@@ -211,7 +162,7 @@ static double lambda_min_bound(const double *A, int n, double *F, double *G,
 	}
 	*mu_out = mu;
 	double sigma = 0.9 * mu;
-	while (sigma > 1e-12 * mu && cholesky(A, sigma, n, G) != 0)
+	while (sigma > 1e-12 * mu && tu_dense_cholesky(A, sigma, n, G) != 0)
 		sigma *= 0.5;
 	free(v);
 	free(Av);
@@ -367,7 +318,7 @@ static void test_same_equilibrium(void **state)
 	/* first-order prediction: H (x_F - x_N) = -(f_F - f_N), F = chol(H) */
 	for (int k = 0; k < nc; k++)
 		gf[k] = gn[k] - gf[k];
-	chol_solve(F, nc, gf);
+	tu_dense_chol_solve(F, nc, gf);
 	double pred_err = 0.0, dx2 = 0.0;
 	for (int i = 0, q = 0; i < n; i++) {
 		if (m->fixed[i])

@@ -89,14 +89,7 @@ static int setup(void **state)
 	assert_non_null(p);
 	build(p, 7.0, 0.3, 1234);
 	const int nc = p->H.ncol;
-	p->A = calloc((size_t)nc * nc, sizeof *p->A);
-	assert_non_null(p->A);
-	for (int c = 0; c < nc; c++)
-		for (long k = p->H.colp[c]; k < p->H.colp[c + 1]; k++) {
-			const int r = p->H.rowi[k];
-			p->A[(size_t)r * nc + c] = p->H.val[k];
-			p->A[(size_t)c * nc + r] = p->H.val[k];
-		}
+	p->A = tu_hess_dense(&p->H);
 	for (int r = 0; r < nc; r++) {
 		double s = 0.0;
 		for (int c = 0; c < nc; c++)
@@ -119,45 +112,10 @@ static int teardown(void **state)
 	return 0;
 }
 
-/* Dense A + lam I = L L^T into F (lower, row-major).  1: positive
- * definite, 0: not. */
+/* Dense A + lam I = L L^T into F.  1: positive definite, 0: not. */
 static int dense_chol(const double *A, double lam, int n, double *F)
 {
-	memcpy(F, A, (size_t)n * n * sizeof *F);
-	for (int j = 0; j < n; j++) {
-		double *Fj = F + (size_t)j * n;
-		double d = Fj[j] + lam;
-		for (int k = 0; k < j; k++)
-			d -= Fj[k] * Fj[k];
-		if (!(d > 0.0))
-			return 0;
-		d = sqrt(d);
-		Fj[j] = d;
-		for (int i = j + 1; i < n; i++) {
-			double *Fi = F + (size_t)i * n;
-			double v = Fi[j];
-			for (int k = 0; k < j; k++)
-				v -= Fi[k] * Fj[k];
-			Fi[j] = v / d;
-		}
-	}
-	return 1;
-}
-
-static void dense_solve(const double *F, int n, double *b)
-{
-	for (int i = 0; i < n; i++) {
-		double v = b[i];
-		for (int k = 0; k < i; k++)
-			v -= F[(size_t)i * n + k] * b[k];
-		b[i] = v / F[(size_t)i * n + i];
-	}
-	for (int i = n - 1; i >= 0; i--) {
-		double v = b[i];
-		for (int k = i + 1; k < n; k++)
-			v -= F[(size_t)k * n + i] * b[k];
-		b[i] = v / F[(size_t)i * n + i];
-	}
+	return tu_dense_cholesky(A, -lam, n, F) == 0;
 }
 
 /* |(A + lam I) x - b|_inf / (G |x|_inf + |b|_inf) */
@@ -249,7 +207,7 @@ static void test_inertia_and_solves(void **state)
 		assert_int_equal(dc_split_solve(s, x2, 1), 0);
 		assert_memory_equal(x, x2, (size_t)n * sizeof *x);
 		memcpy(x2, b, (size_t)n * sizeof *x2);
-		dense_solve(F, n, x2);
+		tu_dense_chol_solve(F, n, x2);
 		double ed = backward_error(p, lam, x2, b);
 		print_message("lam* %+.3g: backward error split %.2e, dense %.2e\n", offs[t], eb, ed);
 		assert_true(eb < 1e-12);
@@ -275,11 +233,20 @@ static void test_small(void **state)
 	const int n = p.H.ncol;
 	double *x = malloc((size_t)n * sizeof *x), *b = malloc((size_t)n * sizeof *b);
 	assert_true(x && b);
-	double G = 0.0;
+	/* G: the largest row sum of |H| (Gershgorin), so H + G I is positive
+	 * definite */
+	double *rsum = calloc((size_t)n, sizeof *rsum), G = 0.0;
+	assert_non_null(rsum);
 	for (int c = 0; c < n; c++)
-		for (long k = p.H.colp[c]; k < p.H.colp[c + 1]; k++)
-			G = fmax(G, fabs(p.H.val[k]));
-	G *= 60.0;   /* >= any row's sum: a dof couples to fewer than 60 */
+		for (long k = p.H.colp[c]; k < p.H.colp[c + 1]; k++) {
+			const int q = p.H.rowi[k];
+			rsum[q] += fabs(p.H.val[k]);
+			if (q != c)
+				rsum[c] += fabs(p.H.val[k]);
+		}
+	for (int i = 0; i < n; i++)
+		G = fmax(G, rsum[i]);
+	free(rsum);
 	assert_int_equal(dc_split_factor(s, p.H.val, G, 2), 1);
 	for (int i = 0; i < n; i++)
 		x[i] = b[i] = sin(1.0 + i);
