@@ -29,6 +29,8 @@ endif()
 add_compile_definitions(_POSIX_C_SOURCE=200809L _XOPEN_SOURCE=700)
 
 find_package(OpenMP REQUIRED COMPONENTS C)
+# the program's signal thread (cli/cli_stop.c)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIB cholmod REQUIRED)
@@ -58,7 +60,7 @@ file(GLOB DCONE_CLI_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c)
 add_executable(dcone_cli ${DCONE_CLI_SRC})
 set_target_properties(dcone_cli PROPERTIES OUTPUT_NAME dcone)
 target_compile_options(dcone_cli PRIVATE ${DCONE_WARN})
-target_link_libraries(dcone_cli PRIVATE dcone)
+target_link_libraries(dcone_cli PRIVATE dcone Threads::Threads)
 
 # Tests: every tests/<group>/test_*.c is one CTest test labelled <group>.
 # A test file adds labels of its own with a comment line such as

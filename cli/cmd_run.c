@@ -4,9 +4,10 @@
  * -j; every error about them is one line naming the key, the value and
  * where it came from, and exits 2 before anything is written.  The run
  * directory itself (its files, the checkpoint, the resume) is the
- * library's (dcone/rundir.h): this file parses the command line, owns the
- * signal handler, and prints the progress line, the messages and the
- * summary. */
+ * library's (dcone/rundir.h): this file parses the command line, stops
+ * the run on SIGINT/SIGTERM (cli_stop.h), and prints the progress line,
+ * the messages and the summary. */
+#include <errno.h>
 #include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
@@ -21,6 +22,7 @@
 #include "dcone/rundir.h"
 
 #include "cli_params.h"
+#include "cli_stop.h"
 #include "cli_util.h"
 #include "commands.h"
 
@@ -53,21 +55,8 @@ static const char usage[] =
 static const char default_dir[] = "runs/default";
 static const char jopt_where[] = "option -j";
 
-/* The signal that asked the run to stop (0: none).  A signal handler gets
- * no pointer to pass state through, so the one flag it sets has to be in
- * static storage; volatile sig_atomic_t is the only type it may write.
- * Everything else lives in struct run. */
-static volatile sig_atomic_t stop_signal;
-
-static void on_signal(int sig)
-{
-	static const char msg[] =
-		"\ndcone run: finishing the current step (press Ctrl-C again to stop at once)\n";
-	stop_signal = sig;
-	/* write(2) is async-signal-safe; its result cannot be acted on here */
-	if (write(STDERR_FILENO, msg, sizeof msg - 1) < 0)
-		stop_signal = sig;
-}
+static const char stop_msg[] =
+	"\ndcone run: finishing the current step (press Ctrl-C again to stop at once)\n";
 
 struct run_opts {
 	const char *case_path;
@@ -81,6 +70,7 @@ struct run_opts {
 /* What the callbacks of the run need: the progress line's state. */
 struct run_ui {
 	const char *dir;
+	const struct cli_stop *stop;
 	int progress;            /* 1: an updating line on stderr */
 	int progress_shown;      /* 1: that line is on screen now */
 	double t_start;
@@ -349,28 +339,28 @@ static int run_status(struct dc_rundir *rd, int rc, const char *err, struct run_
 	if (rc == DC_EINTR) {
 		shell_quote(u->dir, q, sizeof q);
 		fprintf(stderr, "dcone run: %s; resume with: dcone run --resume -o %s\n", err, q);
-		dc_rundir_log(rd, "%s received", stop_signal == SIGINT ? "SIGINT" : "SIGTERM");
-		return stop_signal == SIGINT ? 130 : 143;
+		dc_rundir_log(rd, "%s received", atomic_load(&u->stop->sig) == SIGINT ? "SIGINT"
+		                                                                      : "SIGTERM");
+		return cli_stop_status(u->stop);
 	}
 	fprintf(stderr, "dcone run: %s\n", err);
 	return CLI_FAIL;
 }
 
-int cmd_run(int argc, char **argv)
+/* The command once its options are parsed, with SIGINT and SIGTERM taken
+ * by stop's thread. */
+static int run_job(int argc, char **argv, struct run_opts *po, struct cli_stop *stop)
 {
-	struct run_opts o = { 0 };
+	struct run_opts o = *po;
 	struct run_ui u = { 0 };
 	struct dc_params p;
 	struct dc_params_prov *prov;
 	struct dc_rundir *rd;
-	struct sigaction sa, old_int, old_term;
 	char err[DC_ERRLEN], q[4200], command[2048];
-	int done, status, rc, input_error = 1;
+	int status, rc, input_error = 1;
 
-	status = parse_options(argc, argv, &o, &done);
-	if (status != CLI_OK || done)
-		return status;
 	u.dir = o.dir;
+	u.stop = stop;
 	u.t_start = dc_now_seconds();
 	prov = malloc(sizeof *prov);
 	if (!prov)
@@ -381,7 +371,7 @@ int cmd_run(int argc, char **argv)
 		.dir = o.dir,
 		.mode = o.resume ? DC_RUNDIR_RESUME : o.force ? DC_RUNDIR_FORCE : DC_RUNDIR_NEW,
 		.command = command,
-		.stop = &stop_signal,
+		.stop = &stop->sig,
 		.progress = on_progress,
 		.message = on_message,
 		.ctx = &u,
@@ -406,19 +396,8 @@ int cmd_run(int argc, char **argv)
 	}
 	u.progress = !o.quiet && isatty(STDERR_FILENO);
 
-	stop_signal = 0;
-	memset(&sa, 0, sizeof sa);
-	sa.sa_handler = on_signal;
-	sigemptyset(&sa.sa_mask);
-	sa.sa_flags = SA_RESETHAND;  /* a second signal stops at once */
-	sigaction(SIGINT, &sa, &old_int);
-	sigaction(SIGTERM, &sa, &old_term);
-
 	rc = dc_rundir_run(rd, err);
 	progress_clear(&u);
-
-	sigaction(SIGINT, &old_int, NULL);
-	sigaction(SIGTERM, &old_term, NULL);
 
 	status = run_status(rd, rc, err, &u);
 	dc_rundir_log(rd, "done: exit status %d", status);
@@ -428,5 +407,23 @@ int cmd_run(int argc, char **argv)
 		if (status == CLI_OK)
 			status = CLI_FAIL;
 	}
+	return status;
+}
+
+int cmd_run(int argc, char **argv)
+{
+	struct run_opts o = { 0 };
+	struct cli_stop stop;
+	int done, status;
+
+	status = parse_options(argc, argv, &o, &done);
+	if (status != CLI_OK || done)
+		return status;
+	/* before anything starts a thread (cli_stop.h) */
+	if (cli_stop_start(&stop, stop_msg) != 0)
+		return cli_error("run", "cannot take SIGINT and SIGTERM in a thread: %s",
+		                 strerror(errno));
+	status = run_job(argc, argv, &o, &stop);
+	cli_stop_end(&stop);
 	return status;
 }

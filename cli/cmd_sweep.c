@@ -15,6 +15,7 @@
 #include "dcone/params.h"
 #include "dcone/sweep.h"
 
+#include "cli_stop.h"
 #include "cli_util.h"
 #include "commands.h"
 
@@ -50,39 +51,18 @@ static const char usage[] =
 	"sweep itself failed), 2 a bad command line, plan or directory, 130/143\n"
 	"interrupted by SIGINT/SIGTERM (run the same command again to resume).\n";
 
-/* The signal that asked the sweep to stop (0: none), and the sweep's own
- * pid.  A signal handler gets no pointer to pass state through, so the
- * flag has to be in static storage; the forked points inherit the handler
- * and their own copy of the flag, which the library's run loop reads, and
- * stay silent (the pid tells them apart). */
-static volatile sig_atomic_t stop_signal;
-static pid_t sweep_pid;
+/* SIGINT and SIGTERM: the sweep polls for them and stays single-threaded,
+ * each forked point takes them in a thread of its own (child_start) and
+ * stays silent (cli_stop.h says why). */
+static const char stop_msg[] =
+	"\ndcone sweep: stopping: the running points finish their step (again to stop at once)\n";
 
-static void on_signal(int sig)
+static int stop_block(struct cli_stop *stop)
 {
-	static const char msg[] =
-		"\ndcone sweep: stopping: the running points finish their step (again to stop at once)\n";
-	stop_signal = sig;
-	if (getpid() == sweep_pid && write(STDERR_FILENO, msg, sizeof msg - 1) < 0)
-		stop_signal = sig;
-}
-
-static void install_handler(struct sigaction *old_int, struct sigaction *old_term)
-{
-	struct sigaction sa;
-	stop_signal = 0;
-	sweep_pid = getpid();
-	memset(&sa, 0, sizeof sa);
-	sa.sa_handler = on_signal;
-	sigemptyset(&sa.sa_mask);
-	sa.sa_flags = SA_RESETHAND;  /* a second signal stops at once */
-	sigaction(SIGINT, &sa, old_int);
-	sigaction(SIGTERM, &sa, old_term);
-}
-
-static int interrupted_status(void)
-{
-	return stop_signal == SIGINT ? 130 : 143;
+	if (cli_stop_block(stop, stop_msg) == 0)
+		return CLI_OK;
+	return cli_error("sweep", "cannot take SIGINT and SIGTERM in a thread: %s",
+	                 strerror(errno));
 }
 
 struct sweep_opts {
@@ -191,7 +171,27 @@ static int parse_options(int argc, char **argv, struct sweep_opts *o, int *done)
 struct ui {
 	int tty, quiet, shown;
 	double t0;
+	struct cli_stop *stop;
 };
+
+/* In a point's process: a thread for its signals (the sweep's own is not
+ * in the fork).  Without one the point would not stop on SIGTERM: it ends
+ * rather than run on unstoppable. */
+static void poll_signals(void *ctx)
+{
+	struct ui *u = ctx;
+	cli_stop_poll(u->stop);
+}
+
+static void child_start(void *ctx)
+{
+	struct ui *u = ctx;
+	if (cli_stop_start_in_child(u->stop) != 0) {
+		fprintf(stderr, "dcone sweep: a point cannot take SIGTERM in a thread: %s\n",
+		        strerror(errno));
+		_exit(CLI_FAIL);
+	}
+}
 
 static void progress_clear(struct ui *u)
 {
@@ -298,7 +298,7 @@ static int do_point(const char *dir, int k, int retry)
 {
 	struct dc_plan pl;
 	struct dc_point_result res;
-	struct sigaction old_int, old_term;
+	struct cli_stop stop;
 	char err[DC_ERRLEN];
 	if (dc_sweep_load_plan(dir, &pl, err) != DC_OK)
 		return cli_usage_error("sweep", "%s", err);
@@ -307,14 +307,18 @@ static int do_point(const char *dir, int k, int retry)
 		return cli_usage_error("sweep", "point %d is not in the sweep in %s (points 0 to %d)",
 		                       k, dir, pl.npoints - 1);
 	}
-	install_handler(&old_int, &old_term);
-	int rc = dc_sweep_run_point(&pl, dir, k, retry, &stop_signal, &res, err);
-	sigaction(SIGINT, &old_int, NULL);
-	sigaction(SIGTERM, &old_term, NULL);
+	if (cli_stop_start(&stop, "\ndcone sweep: the point finishes its step (again to stop "
+	                          "at once)\n") != 0) {
+		dc_plan_free(&pl);
+		return cli_error("sweep", "cannot take SIGINT and SIGTERM in a thread: %s",
+		                 strerror(errno));
+	}
+	int rc = dc_sweep_run_point(&pl, dir, k, retry, &stop.sig, &res, err);
+	cli_stop_end(&stop);
 	dc_plan_free(&pl);
 	if (rc == DC_EINTR) {
 		fprintf(stderr, "dcone sweep: point %d interrupted; it resumes when run again\n", k);
-		return interrupted_status();
+		return cli_stop_status(&stop);
 	}
 	if (rc != DC_OK)
 		return cli_error("sweep", "point %d: %s", k, err);
@@ -411,23 +415,32 @@ int cmd_sweep(int argc, char **argv)
 		free(o.sbatch);
 		return status;
 	}
-	struct ui u = { isatty(STDERR_FILENO), o.quiet, 0, dc_now_seconds() };
+	struct cli_stop stop;
+	struct ui u = { isatty(STDERR_FILENO), o.quiet, 0, dc_now_seconds(), &stop };
 	struct dc_sweep_counts c;
-	struct sigaction old_int, old_term;
-	struct dc_sweep_opts so = { o.jobs, o.retry, &stop_signal, on_progress, on_point_end, &u };
+	struct dc_sweep_opts so = {
+		.jobs = o.jobs, .retry_failed = o.retry, .stop = &stop.sig,
+		.poll = poll_signals, .child_start = child_start, .progress = on_progress,
+		.point_end = on_point_end,
+		.ctx = &u,
+	};
 	if (resumed && !o.quiet)
 		fprintf(stderr, "dcone sweep: resuming the sweep in %s\n", o.dir);
-	install_handler(&old_int, &old_term);
+	status = stop_block(&stop);
+	if (status != CLI_OK) {
+		dc_plan_free(&pl);
+		free(o.sbatch);
+		return status;
+	}
 	rc = dc_sweep_run(&pl, absdir, &so, &c, err);
-	sigaction(SIGINT, &old_int, NULL);
-	sigaction(SIGTERM, &old_term, NULL);
+	cli_stop_end(&stop);
 	progress_clear(&u);
 	dc_plan_free(&pl);
 	free(o.sbatch);
 	if (rc == DC_EINTR) {
 		print_counts(o.dir, &c);
 		fprintf(stderr, "dcone sweep: interrupted; run the same command again to resume\n");
-		return interrupted_status();
+		return cli_stop_status(&stop);
 	}
 	if (rc != DC_OK)
 		return cli_error("sweep", "%s", err);

@@ -21,12 +21,18 @@
  *	dc_rundir_open(&rd, &opts, &p, prov, &input_error, err);   writes nothing
  *	if (!dc_rundir_complete(rd)) rc = dc_rundir_run(rd, err);
  *	dc_rundir_close(rd, err);
- * There is no global state: the caller's signal handler sets the flag that
- * opts.stop points to, and the run stops after the step it is in. */
+ * There is no global state: the caller sets the flag that opts.stop points
+ * to (from another thread), and the run stops after the step it is in.
+ *
+ * Signals: METIS, which CHOLMOD calls to order the Hessian, installs
+ * handlers for SIGTERM and SIGABRT while it runs and fails the ordering
+ * when one fires, so a caller that stops runs on SIGTERM should block it
+ * in every thread and take it with sigwait in a thread of its own, as the
+ * dcone program does (cli/cli_stop.h), not with a handler. */
 #ifndef DCONE_RUNDIR_H
 #define DCONE_RUNDIR_H
 
-#include <signal.h>
+#include <stdatomic.h>
 
 #include "dcone/experiment.h"
 #include "dcone/params.h"
@@ -43,8 +49,7 @@ struct dc_rundir_opts {
 	const char *dir;
 	enum dc_rundir_mode mode;
 	const char *command;                /* the command line, for log.txt (NULL: none) */
-	const volatile sig_atomic_t *stop;  /* nonzero: stop after the current step
-	                                       (NULL: never) */
+	const atomic_int *stop;  /* nonzero: stop after the current step (NULL: never) */
 	/* After every step (NULL: none): st the step just done, the first step
 	 * of this session and the last step of the run. */
 	void (*progress)(void *ctx, const struct dc_step *st, int first_step, int last_step);

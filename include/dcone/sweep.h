@@ -20,7 +20,7 @@
 #ifndef DCONE_SWEEP_H
 #define DCONE_SWEEP_H
 
-#include <signal.h>
+#include <stdatomic.h>
 #include <stddef.h>
 
 #include "dcone/dcone.h"
@@ -133,7 +133,7 @@ int dc_point_result_read(const char *dir, int k, struct dc_point_result *res, ch
  * (whatever it is), DC_EINTR when *stop stopped the point (it stays
  * pending), another code if the outcome could not be recorded. */
 int dc_sweep_run_point(const struct dc_plan *pl, const char *dir, int k, int retry_failed,
-                       const volatile sig_atomic_t *stop, struct dc_point_result *res,
+                       const atomic_int *stop, struct dc_point_result *res,
                        char *err);
 
 /* ---- the sweep directory ------------------------------------------------------ */
@@ -166,8 +166,15 @@ int dc_sweep_collect(const struct dc_plan *pl, const char *dir,
 struct dc_sweep_opts {
 	int jobs;                 /* points run at once (>= 1) */
 	int retry_failed;         /* run failed points again */
-	const volatile sig_atomic_t *stop;  /* nonzero: stop (the running points stop
-	                                       after their step, stay pending) */
+	const atomic_int *stop;   /* nonzero: stop (the running points stop after
+	                             their step, stay pending) */
+	/* While the points run, at least every 0.1 s (NULL: none): where the
+	 * dcone program takes the signals that came (cli/cli_stop.h). */
+	void (*poll)(void *ctx);
+	/* In each point's process, right after the fork, before the point runs
+	 * (NULL: none): where the dcone program starts the child's own signal
+	 * thread. */
+	void (*child_start)(void *ctx);
 	/* After every change (a point started or ended; NULL: none). */
 	void (*progress)(void *ctx, const struct dc_sweep_counts *c);
 	/* When point k has ended (NULL: none). */

@@ -636,7 +636,7 @@ static int run_steps(struct dc_rundir *r, char *err)
 		}
 		if (r->o.progress)
 			r->o.progress(r->o.ctx, &st, r->first_step, last);
-		if (r->o.stop && *r->o.stop) {
+		if (r->o.stop && atomic_load(r->o.stop)) {
 			snprintf(err, DC_ERRLEN, "interrupted at step %d", st.step);
 			return DC_EINTR;
 		}

@@ -33,7 +33,7 @@
 
 /* Takes DIR/pNNNN/point.lock (creating pdir), waiting while another process
  * holds it.  *fd gets the descriptor (the lock goes with it). */
-static int lock_point(const char *pdir, const volatile sig_atomic_t *stop, int *fd,
+static int lock_point(const char *pdir, const atomic_int *stop, int *fd,
                       char *err)
 {
 	char path[4300];
@@ -44,15 +44,22 @@ static int lock_point(const char *pdir, const volatile sig_atomic_t *stop, int *
 	*fd = open(path, O_RDWR | O_CREAT | O_CLOEXEC, 0666);
 	if (*fd < 0)
 		return dc_io_errno(err, "cannot open", path);
-	while (flock(*fd, LOCK_EX) != 0) {
-		if (errno != EINTR || (stop && *stop)) {
-			rc = errno == EINTR ? DC_EINTR : dc_io_errno(err, "cannot lock", path);
-			if (rc == DC_EINTR)
-				snprintf(err, DC_ERRLEN, "interrupted waiting for the lock %.300s", path);
-			close(*fd);
-			*fd = -1;
-			return rc;
+	/* polled, not a blocking flock: the dcone program blocks SIGINT and
+	 * SIGTERM (cli/cli_stop.h), so no signal would interrupt the wait */
+	while (flock(*fd, LOCK_EX | LOCK_NB) != 0) {
+		if (errno != EWOULDBLOCK && errno != EINTR) {
+			rc = dc_io_errno(err, "cannot lock", path);
+		} else if (stop && atomic_load(stop)) {
+			snprintf(err, DC_ERRLEN, "interrupted waiting for the lock %.300s", path);
+			rc = DC_EINTR;
+		} else {
+			struct timespec ts = { 0, 50000000 };
+			nanosleep(&ts, NULL);
+			continue;
 		}
+		close(*fd);
+		*fd = -1;
+		return rc;
 	}
 	return DC_OK;
 }
@@ -74,7 +81,7 @@ static void noconv_message(const struct dc_step *rows, int nrows, char *msg, siz
 
 /* The run of point k in pdir: *res gets its outcome; DC_EINTR if stopped. */
 static int run_point_dir(const struct dc_plan *pl, const char *pdir, int k,
-                         const volatile sig_atomic_t *stop, struct dc_point_result *res)
+                         const atomic_int *stop, struct dc_point_result *res)
 {
 	struct dc_params p;
 	struct dc_params_prov *prov = malloc(sizeof *prov);
@@ -131,7 +138,7 @@ static int run_point_dir(const struct dc_plan *pl, const char *pdir, int k,
 }
 
 int dc_sweep_run_point(const struct dc_plan *pl, const char *dir, int k, int retry_failed,
-                       const volatile sig_atomic_t *stop, struct dc_point_result *res,
+                       const atomic_int *stop, struct dc_point_result *res,
                        char *err)
 {
 	char pdir[4200], path[4300], msg[DC_ERRLEN];
@@ -180,8 +187,8 @@ struct child {
 /* Exit statuses of a child. */
 enum { CHILD_RECORDED = 0, CHILD_ERROR = 1, CHILD_INTERRUPTED = 3 };
 
-static void child_main(const struct dc_plan *pl, const char *dir, int k, int retry,
-                       const volatile sig_atomic_t *stop, pid_t parent)
+static void child_main(const struct dc_plan *pl, const char *dir, int k,
+                       const struct dc_sweep_opts *o, pid_t parent)
 {
 	struct dc_point_result res;
 	char err[DC_ERRLEN];
@@ -196,7 +203,9 @@ static void child_main(const struct dc_plan *pl, const char *dir, int k, int ret
 #else
 	(void)parent;
 #endif
-	int rc = dc_sweep_run_point(pl, dir, k, retry, stop, &res, err);
+	if (o->child_start)
+		o->child_start(o->ctx);
+	int rc = dc_sweep_run_point(pl, dir, k, o->retry_failed, o->stop, &res, err);
 	if (rc != DC_OK && rc != DC_EINTR)
 		fprintf(stderr, "dcone sweep: point %d: %s\n", k, err);
 	fflush(stderr);
@@ -244,7 +253,9 @@ int dc_sweep_run(const struct dc_plan *pl, const char *dir, const struct dc_swee
 	}
 	rc = dc_sweep_collect(pl, dir, c, err);
 	while (rc == DC_OK && (nrun > 0 || (next < ntodo && !stopping))) {
-		if (!stopping && o->stop && *o->stop) {
+		if (o->poll)
+			o->poll(o->ctx);
+		if (!stopping && o->stop && atomic_load(o->stop)) {
 			stopping = 1;
 			for (int i = 0; i < jobs; i++)
 				if (ch[i].pid > 0)
@@ -265,7 +276,7 @@ int dc_sweep_run(const struct dc_plan *pl, const char *dir, const struct dc_swee
 				break;
 			}
 			if (pid == 0)
-				child_main(pl, dir, todo[next], o->retry_failed, o->stop, self);
+				child_main(pl, dir, todo[next], o, self);
 			ch[slot].pid = pid;
 			ch[slot].k = todo[next++];
 			nrun++;
@@ -275,8 +286,8 @@ int dc_sweep_run(const struct dc_plan *pl, const char *dir, const struct dc_swee
 		}
 		if (nrun == 0)
 			break;
-		/* poll, so that *stop is seen within a tenth of a second even when
-		 * the signal came just before a blocking wait would have started */
+		/* polled, so that a stop (o->poll, *stop at the top of the loop)
+		 * is seen within a tenth of a second */
 		int wstatus;
 		pid_t pid = waitpid(-1, &wstatus, WNOHANG);
 		if (pid == 0 || (pid < 0 && errno == EINTR)) {

@@ -150,6 +150,8 @@ check "resumed sweep.csv = uninterrupted sweep.csv (all columns but wall_seconds
 [ "$(table ref)" = "$(table b)" ] || diff <(table ref) <(table b) >&2 || true
 for k in 0 1 3; do
 	check "point $k: resumed steps.csv = uninterrupted one" [ "$(physics ref/p000$k/steps.csv)" = "$(physics b/p000$k/steps.csv)" ]
+	[ "$(physics ref/p000$k/steps.csv)" = "$(physics b/p000$k/steps.csv)" ] ||
+		diff <(physics ref/p000$k/steps.csv) <(physics b/p000$k/steps.csv) >&2 || true
 done
 check "point 1 was resumed, not rerun" grep -q 'resuming .*/b/p0001 at step' b/p0001/log.txt
 checks=$((checks + 1))

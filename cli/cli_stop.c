@@ -1,0 +1,125 @@
+/* SIGINT and SIGTERM taken by a thread of their own (cli_stop.h). */
+#include "cli_stop.h"
+
+#include <errno.h>
+#include <string.h>
+#include <unistd.h>
+
+static void stop_signals(sigset_t *set)
+{
+	sigemptyset(set);
+	sigaddset(set, SIGINT);
+	sigaddset(set, SIGTERM);
+}
+
+/* Signal sig has come: the first sets s->sig (and says so); a second one
+ * is given its default action at once (unblocked in this thread and
+ * raised). */
+static void take(struct cli_stop *s, int sig)
+{
+	int none = 0;
+	if (atomic_compare_exchange_strong(&s->sig, &none, sig)) {
+		/* write(2), not stdio: the job's threads print to stderr too, and
+		 * one line must not wait for their lock */
+		if (s->msg && write(STDERR_FILENO, s->msg, strlen(s->msg)) < 0) {
+			/* stderr is gone: the stop goes on without the line */
+		}
+		return;
+	}
+	struct sigaction dfl;
+	memset(&dfl, 0, sizeof dfl);
+	dfl.sa_handler = SIG_DFL;
+	sigemptyset(&dfl.sa_mask);
+	sigaction(sig, &dfl, NULL);
+	sigset_t one;
+	sigemptyset(&one);
+	sigaddset(&one, sig);
+	pthread_sigmask(SIG_UNBLOCK, &one, NULL);
+	raise(sig);
+	_exit(128 + sig);   /* not reached: the default action ends the process */
+}
+
+static void *wait_signals(void *arg)
+{
+	struct cli_stop *s = arg;
+	sigset_t set;
+	stop_signals(&set);
+	for (;;) {
+		int sig;
+		if (sigwait(&set, &sig) == 0)
+			take(s, sig);
+	}
+	return NULL;
+}
+
+static int start_waiter(struct cli_stop *s)
+{
+	int e = pthread_create(&s->waiter, NULL, wait_signals, s);
+	if (e != 0) {
+		errno = e;
+		return -1;
+	}
+	s->started = 1;
+	return 0;
+}
+
+int cli_stop_block(struct cli_stop *s, const char *msg)
+{
+	sigset_t set;
+	stop_signals(&set);
+	atomic_init(&s->sig, 0);
+	s->msg = msg;
+	s->started = 0;
+	int e = pthread_sigmask(SIG_BLOCK, &set, &s->old);
+	if (e != 0) {
+		errno = e;
+		return -1;
+	}
+	return 0;
+}
+
+int cli_stop_start(struct cli_stop *s, const char *msg)
+{
+	if (cli_stop_block(s, msg) != 0)
+		return -1;
+	if (start_waiter(s) != 0) {
+		int e = errno;
+		pthread_sigmask(SIG_SETMASK, &s->old, NULL);
+		errno = e;
+		return -1;
+	}
+	return 0;
+}
+
+void cli_stop_poll(struct cli_stop *s)
+{
+	sigset_t set;
+	stop_signals(&set);
+	const struct timespec now = { 0, 0 };
+	int sig;
+	while ((sig = sigtimedwait(&set, NULL, &now)) > 0)
+		take(s, sig);
+}
+
+int cli_stop_start_in_child(struct cli_stop *s)
+{
+	atomic_store(&s->sig, 0);
+	s->msg = NULL;
+	s->started = 0;
+	return start_waiter(s);
+}
+
+void cli_stop_end(struct cli_stop *s)
+{
+	if (s->started) {
+		pthread_cancel(s->waiter);   /* sigwait is a cancellation point */
+		pthread_join(s->waiter, NULL);
+		s->started = 0;
+	}
+	pthread_sigmask(SIG_SETMASK, &s->old, NULL);
+}
+
+int cli_stop_status(const struct cli_stop *s)
+{
+	return atomic_load(&s->sig) == SIGINT ? 130 : 143;
+}
