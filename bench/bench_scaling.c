@@ -110,7 +110,7 @@ int main(int argc, char **argv)
 	       n, in.ndof, p.R_p, in.nnz_hessian, in.nnz_factor, 1e-9 * in.flops_factor,
 	       in.supernodal, in.ordering, t_setup);
 	double t_steps = 0.0, t_fact = 0.0;
-	long iters = 0, facts = 0;
+	long iters = 0, facts = 0, cgits = 0;
 	int conv = 0;
 	for (int k = 0; k <= nsteps && nsteps > 0; k++) {
 		struct dc_step st;
@@ -124,13 +124,15 @@ int main(int argc, char **argv)
 		t_fact += st.t.factor;
 		iters += st.iterations;
 		facts += st.factorizations;
+		cgits += st.n_cg;
 		conv += st.converged;
 	}
 	const double per = nsteps > 0 ? 1.0 / nsteps : 0.0;
 	printf(" steps=%d converged=%d s_per_step=%.3f iterations_per_step=%.1f "
-	       "factorizations_per_step=%.1f s_per_factorization=%.3f",
+	       "factorizations_per_step=%.1f s_per_factorization=%.3f cg_per_step=%.1f "
+	       "newton_pcg=%d",
 	       nsteps, conv, t_steps * per, (double)iters * per, (double)facts * per,
-	       facts > 0 ? t_fact / (double)facts : 0.0);
+	       facts > 0 ? t_fact / (double)facts : 0.0, (double)cgits * per, p.newton_pcg);
 	printf(" B_per_particle_state=%.0f B_per_particle_hessian=%.0f "
 	       "B_per_particle_factor=%.0f peak_rss_MB=%.1f\n",
 	       5.0 * 3.0 * sizeof(double), in.bytes_hessian / n, in.bytes_factor / n,

@@ -8,29 +8,36 @@
 # figure is worth.  docs/performance.md explains the columns.
 #
 #   DCONE_BUILD_DIR   where bench_scaling and dcone are (default build)
-#   BENCH_QUICK=1     sizes "5815:2 5e4:0" (N:STEPS; STEPS 0: analysis only)
-#   BENCH_SCALE_SIZES N:STEPS list (default "5815:3 5e4:2 4e5:0 1e6:0": the
-#                     two large sheets are analysed, not factorized, see
-#                     docs/performance.md)
+#   BENCH_QUICK=1     sizes "5815:2 5e4:0" (N:STEPS[:PCG]; STEPS 0: analysis
+#                     only; PCG: newton_pcg, conjugate-gradient iterations
+#                     on an earlier factorization, default 0)
+#   BENCH_SCALE_SIZES N:STEPS[:PCG] list (default "5815:3 5815:3:30 5e4:2
+#                     5e4:2:30 4e5:1:30 1e6:0": the 4e5 sheet one load step
+#                     with conjugate gradients (~6 min; factorizing every
+#                     iteration it took 9), the 1e6 sheet analysed, not
+#                     factorized, see docs/performance.md)
 #   BENCH_TTS_FULL=1  also time 'dcone run' of the default experiment
 set -euo pipefail
 src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${DCONE_BUILD_DIR:-$src/build}
 [ -x "$build/bench_scaling" ] || { echo "bench_scaling.sh: no $build/bench_scaling (run make build)" >&2; exit 1; }
 if [ "${BENCH_QUICK:-0}" = 1 ]; then sizes=${BENCH_SCALE_SIZES:-"5815:2 5e4:0"}
-else sizes=${BENCH_SCALE_SIZES:-"5815:3 5e4:2 4e5:0 1e6:0"}; fi
+else sizes=${BENCH_SCALE_SIZES:-"5815:3 5815:3:30 5e4:2 5e4:2:30 4e5:1:30 1e6:0"}; fi
 load() { cut -d' ' -f1-3 /proc/loadavg; }
 echo
 echo "== scaling: default experiment scaled with R_p (q0 = 0.75 mm, dd = 0.02 mm), OMP_NUM_THREADS=1, $(nproc) cores"
-printf '| %9s | %9s | %9s | %8s | %8s | %7s | %7s | %8s | %7s | %7s | %7s | %8s | %14s |\n' \
-	particles dofs nnz_L GFlop/fact setup_s steps s/step it/step fact/step B/p_H B/p_L peak_MB load
+printf '| %9s | %9s | %9s | %8s | %8s | %7s | %4s | %7s | %8s | %7s | %7s | %7s | %7s | %8s | %14s |\n' \
+	particles dofs nnz_L GFlop/fact setup_s steps pcg s/step it/step fact/step cg/step B/p_H B/p_L peak_MB load
 for sz in $sizes; do
-	n=${sz%%:*} k=${sz##*:} l=$(load)
-	line=$(OMP_NUM_THREADS=1 "$build/bench_scaling" "$n" "$k") || { echo "bench_scaling $n $k failed" >&2; continue; }
+	IFS=: read -r n k pcg <<<"$sz"
+	pcg=${pcg:-0} l=$(load)
+	line=$(OMP_NUM_THREADS=1 "$build/bench_scaling" "$n" "$k" "newton_pcg=$pcg") ||
+		{ echo "bench_scaling $n $k newton_pcg=$pcg failed" >&2; continue; }
 	get() { tr ' ' '\n' <<<"$line" | awk -F= -v k="$1" '$1 == k { print $2 }'; }
-	printf '| %9s | %9s | %9s | %8s | %8s | %7s | %7s | %8s | %7s | %7s | %7s | %8s | %14s |\n' \
+	printf '| %9s | %9s | %9s | %8s | %8s | %7s | %4s | %7s | %8s | %7s | %7s | %7s | %7s | %8s | %14s |\n' \
 		"$(get particles)" "$(get dofs)" "$(get nnz_L)" "$(get gflop_factor)" "$(get setup_s)" \
-		"$(get steps)" "$(get s_per_step)" "$(get iterations_per_step)" "$(get factorizations_per_step)" \
+		"$(get steps)" "$(get newton_pcg)" "$(get s_per_step)" "$(get iterations_per_step)" \
+		"$(get factorizations_per_step)" "$(get cg_per_step)" \
 		"$(get B_per_particle_hessian)" "$(get B_per_particle_factor)" "$(get peak_rss_MB)" "$l"
 done
 echo "(state: 120 B/particle, five 3n double arrays; steps 0: analysis only, nnz_L and GFlop are CHOLMOD's prediction)"

@@ -87,6 +87,9 @@ struct dc_params {
 	 * unstable_bisect: bisections of the load after a snap, for the eps at
 	 * which the branch was lost */
 	double newton_reuse;
+	/* Newton: conjugate-gradient iterations per step on an earlier
+	 * factorization (0: none) */
+	int newton_pcg;
 	int predictor;         /* enum dc_predictor */
 	int unstable_bisect;
 	int on_fail;           /* enum dc_on_fail */
@@ -120,6 +123,7 @@ struct dc_step {
 	/* not in steps.csv (they differ between runs): */
 	int factorizations;    /* Newton numeric factorizations */
 	int n_reused;          /* Newton iterations on an earlier factorization */
+	int n_cg;              /* Newton: conjugate-gradient iterations (newton_pcg) */
 	int n_tracked;         /* Newton: particles the predictor kept on the
 	                          ring (dc_ring_place) */
 	int redone;            /* Newton: 1 if the step did not converge on

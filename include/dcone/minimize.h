@@ -38,6 +38,7 @@ struct dc_min_result {
 	int n_negcurv;       /* Newton: negative-curvature escapes from saddles */
 	int factorizations;  /* Newton: numeric factorizations */
 	int n_reused;        /* Newton: iterations on an earlier factorization */
+	int n_cg;            /* Newton: conjugate-gradient iterations (pcg_max) */
 	struct dc_newton_times t;  /* Newton: where the wall time went */
 };
 
@@ -52,6 +53,11 @@ struct dc_newton_opts {
 	                        reuse_rate; 0: factorize at every iteration */
 	double reuse_rate;   /* reuse while a full step lowers the residual
 	                        below reuse_rate times what it was */
+	int pcg_max;         /* > 0: while the factorization held is of an earlier
+	                        iterate (and unshifted), the Newton step is
+	                        solved by conjugate gradients preconditioned with
+	                        it, at most pcg_max iterations (then, or on
+	                        non-positive curvature, factorize); 0: never */
 	double max_travel;   /* > 0: give up (DC_MIN_TRAVEL) when an iterate's
 	                        largest particle distance from the starting point
 	                        exceeds it [mm]; 0: no limit */

@@ -113,6 +113,9 @@ static const struct dc_param_info table[] = {
 	{ "newton_reuse", DC_PARAM_DOUBLE, F(newton_reuse), "-", "0", 0, NULL,
 	  DC_RULE_NONNEG, NULL, "Newton: reuse a factorization while a full step lowers the "
 	  "residual below this fraction of what it was (0: factorize every iteration)" },
+	{ "newton_pcg", DC_PARAM_INT, F(newton_pcg), "-", "0", 0, NULL, DC_RULE_INT_NONNEG,
+	  NULL, "Newton: solve an iteration by at most this many conjugate-gradient iterations "
+	  "preconditioned with an earlier factorization, else factorize (0: always factorize)" },
 	{ "predictor", DC_PARAM_ENUM, F(predictor), "-", "guarded", DC_PREDICTOR_GUARDED, NULL,
 	  DC_RULE_NAME, predictor_names, "initial guess of a step: secant through the last two "
 	  "equilibria; guarded: not through a snap (a step that ended > 10 dd from its guess)" },

@@ -234,11 +234,11 @@ static void log_step(struct dc_rundir *r, const struct dc_step *st)
 	else if (r->p.solver == DC_SOLVER_NEWTON && st->step > 0)
 		dc_log_printf(r->log, "step %d: time by phase: %d evaluations %.3f s, %d Hessians "
 		              "%.3f s, %d factorizations %.3f s, %d solves %.3f s; %d iterations on "
-		              "an earlier factorization; %.3g mm from the initial guess%s; %d contacts "
-		              "tracked%s", st->step,
+		              "an earlier factorization (%d conjugate-gradient iterations); %.3g mm "
+		              "from the initial guess%s; %d contacts tracked%s", st->step,
 		              st->t.n_eval, st->t.eval, st->t.n_hessian, st->t.hessian,
 		              st->factorizations, st->t.factor, st->t.n_solve, st->t.solve,
-		              st->n_reused, st->correction, st->snap ? " (a snap)" : "",
+		              st->n_reused, st->n_cg, st->correction, st->snap ? " (a snap)" : "",
 		              st->n_tracked, st->redone ? ", done again from the plain secant" : "");
 	if (st->snap)
 		dc_log_printf(r->log, "step %d: snap: the branch of step %d was lost at eps %.6g "

@@ -287,7 +287,7 @@ static struct dc_newton_opts newton_opts(const struct dc_params *p)
 {
 	struct dc_newton_opts o = { .ftol = p->ftol, .max_iter = p->max_iter,
 	                            .max_step = p->max_step, .reuse = p->newton_reuse > 0,
-	                            .reuse_rate = p->newton_reuse };
+	                            .reuse_rate = p->newton_reuse, .pcg_max = p->newton_pcg };
 	return o;
 }
 
@@ -311,6 +311,7 @@ static void add_cost(struct dc_min_result *r, const struct dc_min_result *a)
 	r->n_negcurv += a->n_negcurv;
 	r->factorizations += a->factorizations;
 	r->n_reused += a->n_reused;
+	r->n_cg += a->n_cg;
 	dc_newton_times_add(&r->t, &a->t);
 }
 
@@ -529,6 +530,7 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 	st->n_shifted = r.n_shifted;
 	st->factorizations = r.factorizations;
 	st->n_reused = r.n_reused;
+	st->n_cg = r.n_cg;
 	st->t = r.t;
 	/* A snap: in a smooth step the secant predictor is off by a fraction
 	 * of the clamp's increment dd (measured on the default experiment:

@@ -46,7 +46,17 @@ struct dc_newton {
 	struct dc_newton_times t;  /* of the current minimization */
 	unsigned long rng;      /* for the inverse-iteration start vector */
 	int threads;            /* the model's threads */
+	double *cg;             /* 3 ncol: conjugate gradients' r, d, q (on first use) */
 };
+
+/* Conjugate gradients (dc_newton_opts.pcg_max) stop at this relative
+ * residual |H p - g| <= PCG_TOL |g|.  An inexact Newton step with relative
+ * error eta contracts the force by about eta besides the quadratic term, so
+ * a looser tolerance costs Newton iterations and a tighter one CG
+ * iterations.  Measured (docs/performance.md): 1e-2 against 1e-3, the
+ * default sheet over eps 0 -> 0.11 0.91 against 1.21 s per load step (270
+ * against 257 Newton iterations), 49,933 particles 12.9 against 16.6 s. */
+#define PCG_TOL 1e-2
 
 /* Two threads factorize the Hessian as two domains and their separator
  * (split.h) from this many free particles on.  The default sheet (5,046
@@ -92,6 +102,7 @@ void dc_newton_defaults(struct dc_newton_opts *o)
 	o->max_step = 1.0;
 	o->reuse = 0;
 	o->reuse_rate = 0.5;
+	o->pcg_max = 0;
 	o->max_travel = 0.0;
 }
 
@@ -208,6 +219,7 @@ void dc_newton_destroy(struct dc_newton *w)
 	free(w->xt);
 	free(w->ft);
 	free(w->x0);
+	free(w->cg);
 	free(w);
 }
 
@@ -393,6 +405,62 @@ static double urand(unsigned long *s)
 	return (double)(*s >> 11) / 9007199254740992.0 - 0.5;
 }
 
+static double dot(int n, const double *a, const double *b)
+{
+	double s = 0.0;
+	for (int k = 0; k < n; k++)
+		s += a[k] * b[k];
+	return s;
+}
+
+/* Conjugate gradients on H p = g, H the Hessian assembled at this iterate
+ * (unshifted), preconditioned by the factor held: of an earlier iterate's
+ * Hessian, unshifted.  *its gets the iterations.  1: |H p - g| <= PCG_TOL
+ * |g| within maxit iterations; 0: not (maxit reached, or a direction of
+ * non-positive curvature met: H is not positive definite there, or
+ * nearly not); -1: a solve failed. */
+static int pcg(struct dc_newton *w, const double *g, double *p, int maxit, int *its)
+{
+	const int nc = w->H.ncol;
+	if (!w->cg && !(w->cg = malloc(3 * (size_t)nc * sizeof *w->cg)))
+		return -1;
+	double *r = w->cg, *d = r + nc, *q = d + nc, *z = w->b->x;
+	const double gn = sqrt(dot(nc, g, g));
+	memset(p, 0, (size_t)nc * sizeof *p);
+	*its = 0;
+	if (gn == 0.0)
+		return 1;
+	memcpy(r, g, (size_t)nc * sizeof *r);
+	memcpy(z, r, (size_t)nc * sizeof *z);
+	if (solve(w) < 0)
+		return -1;
+	memcpy(d, z, (size_t)nc * sizeof *d);
+	double rz = dot(nc, r, z);
+	for (int k = 1; k <= maxit; k++) {
+		*its = k;
+		hmul(&w->H, d, q);
+		const double dq = dot(nc, d, q);
+		if (!(dq > 0.0))
+			return 0;
+		const double a = rz / dq;
+		for (int i = 0; i < nc; i++) {
+			p[i] += a * d[i];
+			r[i] -= a * q[i];
+		}
+		if (sqrt(dot(nc, r, r)) <= PCG_TOL * gn)
+			return 1;
+		memcpy(z, r, (size_t)nc * sizeof *z);
+		if (solve(w) < 0)
+			return -1;
+		const double rz1 = dot(nc, r, z);
+		const double beta = rz1 / rz;
+		rz = rz1;
+		for (int i = 0; i < nc; i++)
+			d[i] = z[i] + beta * d[i];
+	}
+	return 0;
+}
+
 /* Largest displacement of one particle for the dof-vector p. */
 static double max_disp(const struct dc_hess *H, const double *p)
 {
@@ -524,8 +592,10 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 	int escapes = 0;
 	/* fresh: the factor held is the Hessian's at x (this iteration's);
 	 * reuse: the factor held, of an earlier x, may serve for the next
-	 * step (a chord step), which the previous step's contraction decides */
-	int fresh = 0, reuse = o->reuse && w->have_factor;
+	 * step (a chord step), which the previous step's contraction decides;
+	 * cg_off: this iterate factorizes, conjugate gradients having failed
+	 * on it */
+	int fresh = 0, reuse = o->reuse && w->have_factor, cg_off = 0;
 	memset(&w->t, 0, sizeof w->t);
 	if (o->max_travel > 0.0)
 		memcpy(w->x0, x, 3 * (size_t)n * sizeof *x);
@@ -544,8 +614,13 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			r->outcome = DC_MIN_MAXITER;
 			break;
 		}
-		/* convergence is only certified by the Hessian at x itself */
-		if (!fresh && (small || !reuse)) {
+		/* conjugate gradients on this Hessian, preconditioned by the
+		 * factor held, while it is of an unshifted (positive definite)
+		 * Hessian; convergence is only certified by a factorization of
+		 * the Hessian at x itself */
+		const int cg = o->pcg_max > 0 && !small && !fresh && !cg_off && w->have_factor &&
+		               w->lam_factor == 0.0;
+		if (!fresh && !cg && (small || !reuse)) {
 			hessian(w, m, x);
 			double lam = 0.0;
 			if (factor_shifted(w, &lam, &r->factorizations) < 0) {
@@ -556,6 +631,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 				break;
 			}
 			fresh = 1;
+			cg_off = 0;
 		}
 		const double lam = w->lam_factor;
 		if (small) {
@@ -610,17 +686,42 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		}
 		if (lam > 0.0)
 			r->n_shifted++;
+		int cg_ok = 0;
+		if (cg) {
+			hessian(w, m, x);
+			gather(H, w->f, tmp);
+			int its = 0;
+			int c = pcg(w, tmp, p, o->pcg_max, &its);
+			r->n_cg += its;
+			if (c < 0) {
+				r->outcome = DC_MIN_SOLVER;
+				snprintf(err, DC_ERRLEN, "conjugate gradients failed (a solve with "
+				         "the factor held, or out of memory)");
+				break;
+			}
+			/* not converged, or no descent direction: factorize here */
+			cg_ok = c == 1 && dot(nc, tmp, p) > 0.0;
+			if (!cg_ok) {
+				cg_off = 1;
+				continue;
+			}
+		}
 		if (!fresh)
 			r->n_reused++;
-		gather(H, w->f, w->b->x);
-		if (solve(w) < 0) {
-			r->outcome = DC_MIN_SOLVER;
-			char st[64];
-			solver_status(w, st, sizeof st);
-			snprintf(err, DC_ERRLEN, "CHOLMOD solve failed (%s)", st);
-			break;
+		if (!cg_ok) {
+			gather(H, w->f, w->b->x);
+			if (solve(w) < 0) {
+				r->outcome = DC_MIN_SOLVER;
+				char st[64];
+				solver_status(w, st, sizeof st);
+				snprintf(err, DC_ERRLEN, "CHOLMOD solve failed (%s)", st);
+				break;
+			}
+			memcpy(p, w->b->x, (size_t)nc * sizeof *p);
 		}
-		memcpy(p, w->b->x, (size_t)nc * sizeof *p);
+		/* a step as good as Newton's: the exact one, or conjugate
+		 * gradients' on this Hessian; else a chord step */
+		const int newton = fresh || cg_ok;
 		double md = max_disp(H, p);
 		if (md > o->max_step)
 			for (int k = 0; k < nc; k++)
@@ -641,14 +742,14 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		for (int ls = 0; ls < 40; ls++, alpha *= 0.5) {
 			trial(H, m, x, p, alpha, w->xt);
 			if (eval(w, m, w->xt, w->ft, &et) != DC_OK) {
-				if (!fresh)
+				if (!newton)
 					break;
 				continue;
 			}
 			double dE = et.total - e.total;
 			res_t = dc_model_residual(m, w->ft);
 			int armijo = dE <= -1e-4 * alpha * slope;
-			if (!fresh) {
+			if (!newton) {
 				/* a chord step is taken whole, and only when it lowers
 				 * the residual: one that does not says the earlier
 				 * factorization no longer fits, so factorize here */
@@ -662,8 +763,10 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		}
 		r->iterations++;
 		if (!accepted) {
+			/* on an earlier factorization: factorize here */
 			if (!fresh) {
 				reuse = 0;
+				cg_off = 1;
 				continue;
 			}
 			r->outcome = DC_MIN_STALLED;

@@ -363,6 +363,68 @@ static void test_same_equilibrium(void **state)
 	free(xf);
 }
 
+/* Newton with its steps by conjugate gradients on an earlier factorization
+ * (pcg_max) reaches the same certified equilibrium as with a factorization
+ * at every iteration: both converged and stable, the CG path taken, and
+ * the positions within the bound (|f_N|_2 + |f_C|_2) / lambda_min that two
+ * points with these residuals near one strictly convex minimum obey. */
+static void test_pcg_same_equilibrium(void **state)
+{
+	struct problem *p = *state;
+	const struct dc_model *m = &p->m;
+	const int n = p->s.n;
+	char err[DC_ERRLEN];
+	double *xn = copy_start(p), *xc = copy_start(p);
+	struct dc_newton_opts no;
+	dc_newton_defaults(&no);
+	no.ftol = FTOL;
+	struct dc_min_result rn, rc;
+	struct dc_newton *w;
+	assert_int_equal(dc_newton_create(&w, m, err), DC_OK);
+	assert_int_equal(dc_newton_minimize(w, m, xn, &no, &rn, err), DC_OK);
+	dc_newton_destroy(w);
+	no.pcg_max = 50;
+	assert_int_equal(dc_newton_create(&w, m, err), DC_OK);
+	assert_int_equal(dc_newton_minimize(w, m, xc, &no, &rc, err), DC_OK);
+	dc_newton_destroy(w);
+	assert_int_equal(rn.outcome, DC_MIN_CONVERGED);
+	assert_int_equal(rc.outcome, DC_MIN_CONVERGED);
+	assert_int_equal(rn.stable, 1);
+	assert_int_equal(rc.stable, 1);
+	assert_int_equal(rn.n_cg, 0);
+	assert_true(rc.n_cg > 0);
+	assert_true(rc.n_reused > 0);
+	assert_report_matches(m, xc, &rc);
+
+	int nc;
+	double *A = dense_hessian(m, xn, &nc);
+	double *F = malloc((size_t)nc * nc * sizeof *F);
+	double *G = malloc((size_t)nc * nc * sizeof *G);
+	double *g = malloc((size_t)nc * sizeof *g);
+	assert_non_null(F);
+	assert_non_null(G);
+	assert_non_null(g);
+	double mu;
+	const double lam = lambda_min_bound(A, nc, F, G, &mu);
+	assert_true(lam > 0.0);
+	struct dc_energy e;
+	const double fn2 = free_forces(m, xn, g, &e);
+	const double fc2 = free_forces(m, xc, g, &e);
+	const double dx = max_particle_diff(n, xn, xc);
+	print_message("  direct: %d iterations, %d factorizations; CG: %d iterations, "
+	              "%d factorizations, %d on an earlier one, %d CG iterations\n",
+	              rn.iterations, rn.factorizations, rc.iterations, rc.factorizations,
+	              rc.n_reused, rc.n_cg);
+	print_message("  max particle difference %.3g mm (bound %.3g)\n", dx, (fn2 + fc2) / lam);
+	assert_true(dx <= (fn2 + fc2) / lam);
+	free(A);
+	free(F);
+	free(G);
+	free(g);
+	free(xn);
+	free(xc);
+}
+
 static void test_tiny_budget(void **state)
 {
 	struct problem *p = *state;
@@ -613,6 +675,7 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_same_equilibrium),
+		cmocka_unit_test(test_pcg_same_equilibrium),
 		cmocka_unit_test(test_tiny_budget),
 		cmocka_unit_test(test_travel),
 		cmocka_unit_test(test_nan_start),
