@@ -108,7 +108,10 @@ static int header_fields(char names[][64], int max)
 			l++;
 		if (strncmp(l, "/*", 2) == 0 || *l == '*')
 			continue;
-		if (sscanf(l, "%31s %63[A-Za-z0-9_]", type, name) == 2 && strchr(l, ';')) {
+		/* a declaration: its ';' on this line (not any later one) */
+		const char *eol = strchr(l, '\n');
+		const size_t len = eol ? (size_t)(eol - l) : strlen(l);
+		if (sscanf(l, "%31s %63[A-Za-z0-9_]", type, name) == 2 && memchr(l, ';', len)) {
 			assert_true(n < max);
 			snprintf(names[n++], 64, "%s", name);
 		}
