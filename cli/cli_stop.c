@@ -1,9 +1,10 @@
 /* SIGINT and SIGTERM taken by a thread of their own (cli_stop.h). */
 #include "cli_stop.h"
 
-#include <errno.h>
 #include <string.h>
 #include <unistd.h>
+
+#include "cli_util.h"
 
 static void stop_signals(sigset_t *set)
 {
@@ -52,18 +53,22 @@ static void *wait_signals(void *arg)
 	return NULL;
 }
 
-static int start_waiter(struct cli_stop *s)
+static int cannot(const char *cmd, int e)
 {
-	int e = pthread_create(&s->waiter, NULL, wait_signals, s);
-	if (e != 0) {
-		errno = e;
-		return -1;
-	}
-	s->started = 1;
-	return 0;
+	return cli_error(cmd, "cannot take SIGINT and SIGTERM in a thread of their own: %s",
+	                 strerror(e));
 }
 
-int cli_stop_block(struct cli_stop *s, const char *msg)
+static int start_waiter(struct cli_stop *s, const char *cmd)
+{
+	int e = pthread_create(&s->waiter, NULL, wait_signals, s);
+	if (e != 0)
+		return cannot(cmd, e);
+	s->started = 1;
+	return CLI_OK;
+}
+
+int cli_stop_block(struct cli_stop *s, const char *cmd, const char *msg)
 {
 	sigset_t set;
 	stop_signals(&set);
@@ -71,24 +76,15 @@ int cli_stop_block(struct cli_stop *s, const char *msg)
 	s->msg = msg;
 	s->started = 0;
 	int e = pthread_sigmask(SIG_BLOCK, &set, &s->old);
-	if (e != 0) {
-		errno = e;
-		return -1;
-	}
-	return 0;
+	return e == 0 ? CLI_OK : cannot(cmd, e);
 }
 
-int cli_stop_start(struct cli_stop *s, const char *msg)
+int cli_stop_start(struct cli_stop *s, const char *cmd, const char *msg)
 {
-	if (cli_stop_block(s, msg) != 0)
-		return -1;
-	if (start_waiter(s) != 0) {
-		int e = errno;
+	int rc = cli_stop_block(s, cmd, msg);
+	if (rc == CLI_OK && (rc = start_waiter(s, cmd)) != CLI_OK)
 		pthread_sigmask(SIG_SETMASK, &s->old, NULL);
-		errno = e;
-		return -1;
-	}
-	return 0;
+	return rc;
 }
 
 void cli_stop_poll(struct cli_stop *s)
@@ -101,12 +97,12 @@ void cli_stop_poll(struct cli_stop *s)
 		take(s, sig);
 }
 
-int cli_stop_start_in_child(struct cli_stop *s)
+int cli_stop_start_in_child(struct cli_stop *s, const char *cmd)
 {
 	atomic_store(&s->sig, 0);
 	s->msg = NULL;
 	s->started = 0;
-	return start_waiter(s);
+	return start_waiter(s, cmd);
 }
 
 void cli_stop_end(struct cli_stop *s)

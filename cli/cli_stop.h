@@ -40,13 +40,14 @@ struct cli_stop {
 
 /* Blocks SIGINT and SIGTERM in the calling thread and starts the thread
  * that waits for them.  Call it before anything that may start a thread
- * (an OpenMP region, CHOLMOD, PLplot).  Returns 0, or -1 with errno set
- * (the mask is then as it was). */
-int cli_stop_start(struct cli_stop *s, const char *msg);
+ * (an OpenMP region, CHOLMOD, PLplot).  Returns CLI_OK, or says why not
+ * ("dcone CMD: ...", cli_util.h) and returns CLI_FAIL with the mask as it
+ * was. */
+int cli_stop_start(struct cli_stop *s, const char *cmd, const char *msg);
 
 /* The signals blocked in the calling thread as cli_stop_start does, but no
  * thread started: cli_stop_poll takes them.  Returns as cli_stop_start. */
-int cli_stop_block(struct cli_stop *s, const char *msg);
+int cli_stop_block(struct cli_stop *s, const char *cmd, const char *msg);
 
 /* Takes the signals that came since the last call (after cli_stop_block):
  * the first sets s->sig, a second ends the process. */
@@ -55,7 +56,7 @@ void cli_stop_poll(struct cli_stop *s);
 /* In a child forked after cli_stop_block (the sweep's points): the child
  * has the mask; starts the waiting thread for it, with s->sig cleared and
  * no message.  Returns as cli_stop_start. */
-int cli_stop_start_in_child(struct cli_stop *s);
+int cli_stop_start_in_child(struct cli_stop *s, const char *cmd);
 
 /* Stops the waiting thread and restores the mask: a signal that comes
  * afterwards has its default action again. */

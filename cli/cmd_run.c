@@ -7,7 +7,6 @@
  * library's (dcone/rundir.h): this file parses the command line, stops
  * the run on SIGINT/SIGTERM (cli_stop.h), and prints the progress line,
  * the messages and the summary. */
-#include <errno.h>
 #include <getopt.h>
 #include <signal.h>
 #include <stdio.h>
@@ -420,9 +419,9 @@ int cmd_run(int argc, char **argv)
 	if (status != CLI_OK || done)
 		return status;
 	/* before anything starts a thread (cli_stop.h) */
-	if (cli_stop_start(&stop, stop_msg) != 0)
-		return cli_error("run", "cannot take SIGINT and SIGTERM in a thread: %s",
-		                 strerror(errno));
+	status = cli_stop_start(&stop, "run", stop_msg);
+	if (status != CLI_OK)
+		return status;
 	status = run_job(argc, argv, &o, &stop);
 	cli_stop_end(&stop);
 	return status;

@@ -57,13 +57,6 @@ static const char usage[] =
 static const char stop_msg[] =
 	"\ndcone sweep: stopping: the running points finish their step (again to stop at once)\n";
 
-static int stop_block(struct cli_stop *stop)
-{
-	if (cli_stop_block(stop, stop_msg) == 0)
-		return CLI_OK;
-	return cli_error("sweep", "cannot take SIGINT and SIGTERM in a thread: %s",
-	                 strerror(errno));
-}
 
 struct sweep_opts {
 	const char *plan, *dir, *collect, *list;
@@ -186,11 +179,8 @@ static void poll_signals(void *ctx)
 static void child_start(void *ctx)
 {
 	struct ui *u = ctx;
-	if (cli_stop_start_in_child(u->stop) != 0) {
-		fprintf(stderr, "dcone sweep: a point cannot take SIGTERM in a thread: %s\n",
-		        strerror(errno));
+	if (cli_stop_start_in_child(u->stop, "sweep") != CLI_OK)
 		_exit(CLI_FAIL);
-	}
 }
 
 static void progress_clear(struct ui *u)
@@ -307,11 +297,11 @@ static int do_point(const char *dir, int k, int retry)
 		return cli_usage_error("sweep", "point %d is not in the sweep in %s (points 0 to %d)",
 		                       k, dir, pl.npoints - 1);
 	}
-	if (cli_stop_start(&stop, "\ndcone sweep: the point finishes its step (again to stop "
-	                          "at once)\n") != 0) {
+	int status = cli_stop_start(&stop, "sweep", "\ndcone sweep: the point finishes its "
+	                            "step (again to stop at once)\n");
+	if (status != CLI_OK) {
 		dc_plan_free(&pl);
-		return cli_error("sweep", "cannot take SIGINT and SIGTERM in a thread: %s",
-		                 strerror(errno));
+		return status;
 	}
 	int rc = dc_sweep_run_point(&pl, dir, k, retry, &stop.sig, &res, err);
 	cli_stop_end(&stop);
@@ -426,7 +416,7 @@ int cmd_sweep(int argc, char **argv)
 	};
 	if (resumed && !o.quiet)
 		fprintf(stderr, "dcone sweep: resuming the sweep in %s\n", o.dir);
-	status = stop_block(&stop);
+	status = cli_stop_block(&stop, "sweep", stop_msg);
 	if (status != CLI_OK) {
 		dc_plan_free(&pl);
 		free(o.sbatch);

@@ -55,7 +55,8 @@ struct dc_newton {
  * a looser tolerance costs Newton iterations and a tighter one CG
  * iterations.  Measured (docs/performance.md): 1e-2 against 1e-3, the
  * default sheet over eps 0 -> 0.11 0.91 against 1.21 s per load step (270
- * against 257 Newton iterations), 49,933 particles 12.9 against 16.6 s. */
+ * against 257 Newton iterations), 49,933 particles 12.9 against 16.6 s
+ * (one run each; 14.8 s in a second run with 1e-2). */
 #define PCG_TOL 1e-2
 
 /* Two threads factorize the Hessian as two domains and their separator
@@ -593,9 +594,10 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 	/* fresh: the factor held is the Hessian's at x (this iteration's);
 	 * reuse: the factor held, of an earlier x, may serve for the next
 	 * step (a chord step), which the previous step's contraction decides;
-	 * cg_off: this iterate factorizes, conjugate gradients having failed
-	 * on it */
-	int fresh = 0, reuse = o->reuse && w->have_factor, cg_off = 0;
+	 * cg_off: this iterate factorizes, conjugate gradients or a step on
+	 * an earlier factorization having failed on it; h_at_x: H is the
+	 * Hessian at x (assembled once per iterate) */
+	int fresh = 0, reuse = o->reuse && w->have_factor, cg_off = 0, h_at_x = 0;
 	memset(&w->t, 0, sizeof w->t);
 	if (o->max_travel > 0.0)
 		memcpy(w->x0, x, 3 * (size_t)n * sizeof *x);
@@ -620,8 +622,10 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		 * the Hessian at x itself */
 		const int cg = o->pcg_max > 0 && !small && !fresh && !cg_off && w->have_factor &&
 		               w->lam_factor == 0.0;
-		if (!fresh && !cg && (small || !reuse)) {
-			hessian(w, m, x);
+		if (!fresh && !cg && (small || !reuse || cg_off)) {
+			if (!h_at_x)
+				hessian(w, m, x);
+			h_at_x = 1;
 			double lam = 0.0;
 			if (factor_shifted(w, &lam, &r->factorizations) < 0) {
 				r->outcome = DC_MIN_SOLVER;
@@ -681,6 +685,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			e = et;
 			res = dc_model_residual(m, w->f);
 			fresh = 0;
+			h_at_x = 0;
 			reuse = 0;
 			continue;
 		}
@@ -688,7 +693,9 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			r->n_shifted++;
 		int cg_ok = 0;
 		if (cg) {
-			hessian(w, m, x);
+			if (!h_at_x)
+				hessian(w, m, x);
+			h_at_x = 1;
 			gather(H, w->f, tmp);
 			int its = 0;
 			int c = pcg(w, tmp, p, o->pcg_max, &its);
@@ -775,6 +782,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		memcpy(x, w->xt, 3 * (size_t)n * sizeof *x);
 		memcpy(w->f, w->ft, 3 * (size_t)n * sizeof *x);
 		e = et;
+		h_at_x = 0;
 		if (o->max_travel > 0.0 && dc_model_max_distance(m, x, w->x0) > o->max_travel) {
 			r->outcome = DC_MIN_TRAVEL;
 			break;
