@@ -12,17 +12,17 @@
 #                     only; PCG: newton_pcg, conjugate-gradient iterations
 #                     on an earlier factorization, default 0)
 #   BENCH_SCALE_SIZES N:STEPS[:PCG] list (default "5815:3 5815:3:30 5e4:2
-#                     5e4:2:30 4e5:1:30 1e6:0": the 4e5 sheet one load step
-#                     with conjugate gradients (~6 min; factorizing every
-#                     iteration it took 9), the 1e6 sheet analysed, not
-#                     factorized, see docs/performance.md)
+#                     5e4:2:30 4e5:2 4e5:2:30 1e6:2:30": two load steps of
+#                     each size but the smallest, both solvers up to 4e5
+#                     (~6 min each there), the 1e6 sheet with conjugate
+#                     gradients only (21.6 min, 14.5 GB); docs/performance.md)
 #   BENCH_TTS_FULL=1  also time 'dcone run' of the default experiment
 set -euo pipefail
 src=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${DCONE_BUILD_DIR:-$src/build}
 [ -x "$build/bench_scaling" ] || { echo "bench_scaling.sh: no $build/bench_scaling (run make build)" >&2; exit 1; }
 if [ "${BENCH_QUICK:-0}" = 1 ]; then sizes=${BENCH_SCALE_SIZES:-"5815:2 5e4:0"}
-else sizes=${BENCH_SCALE_SIZES:-"5815:3 5815:3:30 5e4:2 5e4:2:30 4e5:1:30 1e6:0"}; fi
+else sizes=${BENCH_SCALE_SIZES:-"5815:3 5815:3:30 5e4:2 5e4:2:30 4e5:2 4e5:2:30 1e6:2:30"}; fi
 load() { cut -d' ' -f1-3 /proc/loadavg; }
 echo
 echo "== scaling: default experiment scaled with R_p (q0 = 0.75 mm, dd = 0.02 mm), OMP_NUM_THREADS=1, $(nproc) cores"

@@ -8,7 +8,7 @@
 # steps.csv in every point as the uninterrupted one, and points were
 # resumed, not rerun.  --collect rebuilds the same table.  Bad plans and a
 # changed plan exit 2 with one line naming file:line, key and value, and
-# write nothing.
+# write nothing.  Every plan in examples/ passes --list.
 # Run by ctest with DCONE_BIN set; by hand:
 #   DCONE_BIN=build/dcone bash tests/cli/test_sweep.sh
 set -euo pipefail
@@ -196,6 +196,18 @@ bad "bad -j"         "plan.ini -o new -j 0"       "-j" "'0'"
 bad "--sbatch alone" "plan.ini -o new --sbatch time=1" "--sbatch goes with --slurm"
 bad "collect: no sweep" "--collect notasweep"     "notasweep is not a sweep directory"
 bad "point out of range" "--point 9 ref"          "point 9 is not in the sweep"
+
+# ---- the plans shipped in examples/ -------------------------------------------
+# each is a valid plan (--list checks every point's parameters and writes
+# nothing), so a typo in one is found here, not hours into a sweep
+: "${DCONE_SOURCE_DIR:?DCONE_SOURCE_DIR must name the source tree}"
+nplans=0
+for f in "$DCONE_SOURCE_DIR"/examples/*.ini; do
+	nplans=$((nplans + 1))
+	sweep --list "$f"
+	check "examples/${f##*/} is a valid plan (status $status: $err)" [ "$status" -eq 0 ]
+done
+check "examples/ has plans ($nplans)" [ "$nplans" -gt 0 ]
 
 echo "$checks checks, $failures failures"
 [ "$failures" -eq 0 ]

@@ -15,7 +15,8 @@
  * Also: a tiny iteration budget gives DC_MIN_MAXITER, a NaN gives
  * DC_MIN_NAN, max_travel gives DC_MIN_TRAVEL at the first iterate beyond
  * it and changes nothing when no iterate goes beyond it, constrained
- * particles never move, FIRE's time-step rule. */
+ * particles never move, FIRE's time-step rule, particles entering the ring
+ * stop at its lip. */
 #include <float.h>
 #include <math.h>
 #include <setjmp.h>
@@ -425,6 +426,58 @@ static void test_pcg_same_equilibrium(void **state)
 	free(xc);
 }
 
+/* A particle that a Newton step brings into the Hooke ring from out of
+ * reach stops at the lip (newton.c, trial: ENTRY_DEPTH = 1e-9 of the
+ * reach inside), where the next iterate's Hessian holds its contact; the
+ * straight step of a Hessian that knows nothing of the ring there would
+ * sink it as deep as the linear model goes.  One iteration at a time
+ * from the start, to the certified minimum: every particle out of reach
+ * before an iteration and in reach after it lies within that depth of the
+ * lip (to the round-off of dc_ring_place, 1e-15 mm here), and some do (the
+ * check is not vacuous). */
+static void test_entry_at_lip(void **state)
+{
+	struct problem *p = *state;
+	const struct dc_model *m = &p->m;
+	const int n = p->s.n;
+	char err[DC_ERRLEN];
+	double *x = copy_start(p);
+	int *in = malloc((size_t)n * sizeof *in);
+	assert_non_null(in);
+	struct dc_newton *w;
+	assert_int_equal(dc_newton_create(&w, m, err), DC_OK);
+	struct dc_newton_opts no;
+	dc_newton_defaults(&no);
+	no.ftol = FTOL;
+	no.max_iter = 1;
+	struct dc_min_result r = { .outcome = DC_MIN_MAXITER };
+	int entries = 0, calls = 0;
+	double deepest = 0.0;
+	while (r.outcome == DC_MIN_MAXITER && calls < 200) {
+		double dist;
+		for (int i = 0; i < n; i++)
+			in[i] = dc_ring_normal(&p->ring, x + 3 * i, &dist, NULL);
+		assert_int_equal(dc_newton_minimize(w, m, x, &no, &r, err), DC_OK);
+		calls++;
+		for (int i = 0; i < n; i++)
+			if (!in[i] && dc_ring_normal(&p->ring, x + 3 * i, &dist, NULL)) {
+				entries++;
+				if (p->ring.reach - dist > deepest)
+					deepest = p->ring.reach - dist;
+			}
+	}
+	dc_newton_destroy(w);
+	print_message("  %d Newton calls of one iteration, %d entries into the ring, "
+	              "deepest %.3g mm (reach %.3g mm)\n", calls, entries, deepest,
+	              p->ring.reach);
+	assert_int_equal(r.outcome, DC_MIN_CONVERGED);
+	assert_int_equal(r.stable, 1);
+	assert_true(entries > 0);
+	assert_true(deepest <= 1e-9 * p->ring.reach + 1e-15);
+	free(in);
+	free(x);
+}
+
 static void test_tiny_budget(void **state)
 {
 	struct problem *p = *state;
@@ -676,6 +729,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_same_equilibrium),
 		cmocka_unit_test(test_pcg_same_equilibrium),
+		cmocka_unit_test(test_entry_at_lip),
 		cmocka_unit_test(test_tiny_budget),
 		cmocka_unit_test(test_travel),
 		cmocka_unit_test(test_nan_start),
