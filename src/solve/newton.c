@@ -483,8 +483,10 @@ static void gather(const struct dc_hess *H, const double *f, double *v)
 }
 
 /* A particle that a trial step brings into the ring from out of reach is
- * put this fraction of the reach inside the lip (below). */
+ * put this fraction of the reach inside the lip (below), or shallower:
+ * where its contact force is ENTRY_FORCE ftol. */
 #define ENTRY_DEPTH 1e-9
+#define ENTRY_FORCE 0.1
 
 /* xt = x + alpha p on the free particles; a particle in contact with the
  * ring at x moves over the lip instead (dc_ring_normal, forces.h): its distance
@@ -493,8 +495,9 @@ static void gather(const struct dc_hess *H, const double *f, double *v)
  *
  * A particle out of reach at x that the straight step brings into the ring
  * stops at the lip: it is placed on the normal through its trial position,
- * ENTRY_DEPTH reach inside (6e-10 mm on the default experiment, against
- * equilibrium penetrations of 2e-8 to 4e-7 mm), so that the next iterate's
+ * entry = min(ENTRY_DEPTH reach, ENTRY_FORCE ftol / k) inside (3.3e-13 mm
+ * on the default experiment, against equilibrium penetrations of 2e-8 to
+ * 4e-7 mm; the positions' round-off there is ~1e-14 mm), so that the next iterate's
  * Hessian holds its contact stiffness and the next step gives it its
  * penetration.  H at x knows nothing of the ring there, so the straight
  * step would sink it as deep as the linear model goes, and the penalty
@@ -507,13 +510,19 @@ static void gather(const struct dc_hess *H, const double *f, double *v)
  * instead of 351, its third cone another branch).  Measured
  * (docs/performance.md): the first load step from the flat sheet 14 -> 6
  * iterations (5,815 particles), 21 -> 6 (49,933); eps 0 -> 1 of the
- * default experiment 2,041 -> 1,868 iterations, the same events, forces
- * within 8e-9 N. */
+ * default experiment 2,041 -> 1,880 iterations, the same events, forces
+ * within 8e-9 N.  The depth's force is below ftol: a particle whose
+ * equilibrium is at the lip's edge (no contact force) would otherwise be
+ * put back at the depth at every step in, and feel k entry there (1.2e-6
+ * N at 1e-9 reach on a coarse thin sheet, where Newton stalled at that
+ * residual). */
 static void trial(const struct dc_hess *H, const struct dc_model *m, const double *x,
-                  const double *p, double alpha, double *xt)
+                  const double *p, double alpha, double ftol, double *xt)
 {
 	memcpy(xt, x, 3 * (size_t)m->sheet->n * sizeof *xt);
 	const int at_lip = m->ring && m->ring->law == DC_CONTACT_HOOKE && m->ring->ramp == 0.0;
+	const double entry = at_lip ? fmin(ENTRY_DEPTH * m->ring->reach,
+	                                   ENTRY_FORCE * ftol / m->ring->k) : 0.0;
 	for (int q = 0; q < H->nfree; q++) {
 		const int i = H->part[q];
 		for (int a = 0; a < 3; a++)
@@ -524,7 +533,7 @@ static void trial(const struct dc_hess *H, const struct dc_model *m, const doubl
 			                     nv[2] * p[3 * q + 2]);
 			dc_ring_place(m->ring, xt + 3 * i, dist + dn);
 		} else if (at_lip && dc_ring_normal(m->ring, xt + 3 * i, &dist, NULL)) {
-			dc_ring_place(m->ring, xt + 3 * i, m->ring->reach * (1.0 - ENTRY_DEPTH));
+			dc_ring_place(m->ring, xt + 3 * i, m->ring->reach - entry);
 		}
 	}
 }
@@ -690,7 +699,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			int moved = 0;
 			for (double step = o->max_step; step > 1e-6 * o->max_step; step *= 0.5) {
 				for (int sgn = 1; sgn >= -1 && !moved; sgn -= 2) {
-					trial(H, m, x, p, sgn * step / md, w->xt);
+					trial(H, m, x, p, sgn * step / md, o->ftol, w->xt);
 					if (eval(w, m, w->xt, w->ft, &et) == DC_OK &&
 					    et.total < e.total - 1e-12 * fabs(e.total))
 						moved = 1;
@@ -773,7 +782,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		double alpha = 1.0, res_t = res;
 		int accepted = 0;
 		for (int ls = 0; ls < 40; ls++, alpha *= 0.5) {
-			trial(H, m, x, p, alpha, w->xt);
+			trial(H, m, x, p, alpha, o->ftol, w->xt);
 			if (eval(w, m, w->xt, w->ft, &et) != DC_OK) {
 				if (!newton)
 					break;

@@ -427,8 +427,8 @@ static void test_pcg_same_equilibrium(void **state)
 }
 
 /* A particle that a Newton step brings into the Hooke ring from out of
- * reach stops at the lip (newton.c, trial: ENTRY_DEPTH = 1e-9 of the
- * reach inside), where the next iterate's Hessian holds its contact; the
+ * reach stops at the lip (newton.c, trial: min(1e-9 reach, 0.1 ftol / k)
+ * inside, here 2e-12 mm), where the next iterate's Hessian holds its contact; the
  * straight step of a Hessian that knows nothing of the ring there would
  * sink it as deep as the linear model goes.  One iteration at a time
  * from the start, to the certified minimum: every particle out of reach
@@ -473,7 +473,7 @@ static void test_entry_at_lip(void **state)
 	assert_int_equal(r.outcome, DC_MIN_CONVERGED);
 	assert_int_equal(r.stable, 1);
 	assert_true(entries > 0);
-	assert_true(deepest <= 1e-9 * p->ring.reach + 1e-15);
+	assert_true(deepest <= fmin(1e-9 * p->ring.reach, 0.1 * FTOL / p->ring.k) + 1e-15);
 	free(in);
 	free(x);
 }
