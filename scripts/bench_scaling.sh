@@ -14,7 +14,8 @@
 #   BENCH_SCALE_SIZES N:STEPS[:PCG] list (default "5815:3 5815:3:30 5e4:2
 #                     5e4:2:30 4e5:2 4e5:2:30 1e6:2:30": two load steps of
 #                     each size but the smallest, both solvers up to 4e5
-#                     (~6 min each there), the 1e6 sheet with conjugate
+#                     (4e5 factorizing: 5.4 min measured; with CG not
+#                     measured since the lip change), the 1e6 sheet with conjugate
 #                     gradients only (21.6 min, 14.5 GB); docs/performance.md)
 #   BENCH_TTS_FULL=1  also time 'dcone run' of the default experiment
 set -euo pipefail
