@@ -7,8 +7,13 @@
  * means: largest free force below ftol AND H positive definite there.  A
  * point with small force and an indefinite H is a saddle; the solver leaves
  * it along the direction of most negative curvature (inverse iteration on
- * the shifted factor) and goes on.  The symbolic analysis is done once in
- * dc_newton_create and reused by every factorization. */
+ * the shifted factor) and goes on.  Where H is indefinite away from
+ * equilibrium and the shifted steps make little progress, the same
+ * direction serves twice: the shift is brought down to twice its
+ * curvature where it was far above it, and where the residual grows the
+ * iterate first moves along it as far as the force follows.  The symbolic
+ * analysis is done once in dc_newton_create and reused by every
+ * factorization. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,6 +45,9 @@ struct dc_newton {
 	double *f, *xt, *ft;    /* 3n */
 	double *x0;             /* 3n: the starting point (max_travel) */
 	double lam_last;        /* last shift that worked (0 if none needed) */
+	double mu_neg;          /* -(most negative curvature) last measured at an
+	                           indefinite iterate; 0 once H is positive
+	                           definite again */
 	int prev_shifted;       /* the last factorization needed a shift */
 	int have_factor;        /* a positive definite factorization is held */
 	double lam_factor;      /* of H + lam_factor I */
@@ -58,6 +66,14 @@ struct dc_newton {
  * against 257 Newton iterations), 49,933 particles 12.9 against 16.6 s
  * (one run each; 14.8 s in a second run with 1e-2). */
 #define PCG_TOL 1e-2
+
+/* An indefinite iterate whose most negative curvature mu is below MU_SHIFT
+ * times the shift the sequence found is refactorized at 2 |mu| (below).
+ * Measured: at the snaps of the default experiment lam / |mu| is about 5,
+ * and a shift of 2 |mu| there (MU_SHIFT 0.1) changed where two of them
+ * landed and cost 538 iterations over eps 0 -> 0.3 instead of 446; on the
+ * paper's thinnest sheet it is about 400. */
+#define MU_SHIFT 0.01
 
 /* Two threads factorize the Hessian as two domains and their separator
  * (split.h) from this many free particles on.  The default sheet (5,046
@@ -305,10 +321,12 @@ static double mean_diag(const struct dc_hess *H)
 	return s / (3.0 * H->nfree);
 }
 
-/* Factorizes H (assembled), shifting if needed: the shifts tried are 0,
- * then l, 10 l, 100 l, ... (l = max(lam_last / 10, 1e-8 of the mean
- * diagonal)), and the first positive definite one is taken.  Returns it
- * in *lam, 1 on success, -1 on solver failure.
+/* Factorizes H (assembled), shifting if needed: the shifts tried are 0
+ * (not if skip0), then l, 10 l, 100 l, ... (l = 2 mu_neg where a small
+ * negative curvature was measured since H was last positive definite,
+ * else max(lam_last / 10, 1e-8 of the mean diagonal)), and the first
+ * positive definite one is taken.  Returns it in *lam, 1 on success, -1 on
+ * solver failure.
  *
  * With a pair of whole factors (two threads, the split), two consecutive
  * shifts of that sequence are tried at once where the first is likely to
@@ -317,16 +335,17 @@ static double mean_diag(const struct dc_hess *H)
  * the default experiment: the shift 0 after a factorization that needed a
  * shift (95 of 128 failed; after one that did not, 33 of 735), and the
  * first shift l (92 of 122). */
-static int factor_shifted(struct dc_newton *w, double *lam, int *nfact)
+static int factor_shifted(struct dc_newton *w, double *lam, int *nfact, int skip0)
 {
 	enum { NSHIFT = 41 };
 	double shift[NSHIFT];
 	shift[0] = 0.0;
-	shift[1] = fmax(w->lam_last * 0.1, 1e-8 * mean_diag(&w->H));
+	shift[1] = w->mu_neg > 0.0 ? 2.0 * w->mu_neg
+	                           : fmax(w->lam_last * 0.1, 1e-8 * mean_diag(&w->H));
 	for (int k = 2; k < NSHIFT; k++)
 		shift[k] = shift[k - 1] * 10.0;
 	int pd = 0;
-	for (int k = 0; k < NSHIFT && pd != 1;) {
+	for (int k = skip0 ? 1 : 0; k < NSHIFT && pd != 1;) {
 		if (w->nwhole == 2 && k + 1 < NSHIFT && (k == 0 ? w->prev_shifted : k == 1)) {
 			int p2[2];
 			factor_pair(w, shift[k], shift[k + 1], p2);
@@ -346,10 +365,12 @@ static int factor_shifted(struct dc_newton *w, double *lam, int *nfact)
 	if (pd != 1)
 		return -1;
 	*lam = w->lam_factor;
-	if (*lam == 0.0)
+	if (*lam == 0.0) {
 		w->lam_last *= 0.1;
-	else
+		w->mu_neg = 0.0;
+	} else {
 		w->lam_last = *lam;
+	}
 	w->prev_shifted = *lam > 0.0;
 	return 1;
 }
@@ -539,35 +560,78 @@ static void trial(const struct dc_hess *H, const struct dc_model *m, const doubl
 }
 
 /* Direction of most negative curvature of H, by inverse iteration with the
- * current (shifted, positive definite) factor.  Returns the Rayleigh
- * quotient of H; the direction is left in dir. */
-static double neg_curvature(struct dc_newton *w, double *dir, double *tmp)
+ * current (shifted, positive definite) factor of H + lam I: at most 40
+ * solves, fewer once the eigenvalue estimate 1 / (v . (H + lam I)^-1 v) -
+ * lam is negative and has settled to 1 % (the direction need not be an
+ * eigenvector, only of clearly negative curvature).  Starts from dir if
+ * from_dir (and dir is not zero), else from a random vector.  Returns the
+ * Rayleigh quotient of H; the unit direction is left in dir. */
+static double neg_curvature(struct dc_newton *w, double *dir, double *tmp, int from_dir)
 {
 	const int nc = w->H.ncol;
 	double *b = w->b->x;
+	if (!from_dir || !(dot(nc, dir, dir) > 0.0))
+		for (int k = 0; k < nc; k++)
+			dir[k] = urand(&w->rng);
+	double nrm = sqrt(dot(nc, dir, dir));
 	for (int k = 0; k < nc; k++)
-		b[k] = urand(&w->rng);
+		dir[k] /= nrm;
+	double est_prev = 0.0;
 	for (int it = 0; it < 40; it++) {
-		double nrm = 0.0;
-		for (int k = 0; k < nc; k++)
-			nrm += b[k] * b[k];
-		nrm = sqrt(nrm);
-		for (int k = 0; k < nc; k++)
-			b[k] /= nrm;
+		memcpy(b, dir, (size_t)nc * sizeof *b);
 		if (solve(w) < 0)
 			return 0.0;
+		const double rho = dot(nc, dir, b);
+		nrm = sqrt(dot(nc, b, b));
+		for (int k = 0; k < nc; k++)
+			dir[k] = b[k] / nrm;
+		const double est = 1.0 / rho - w->lam_factor;
+		if (it >= 3 && est < 0.0 && fabs(est - est_prev) <= 0.01 * fabs(est))
+			break;
+		est_prev = est;
 	}
-	double nrm = 0.0;
-	for (int k = 0; k < nc; k++)
-		nrm += b[k] * b[k];
-	nrm = sqrt(nrm);
-	for (int k = 0; k < nc; k++)
-		dir[k] = b[k] / nrm;
 	hmul(&w->H, dir, tmp);
-	double mu = 0.0;
-	for (int k = 0; k < nc; k++)
-		mu += dir[k] * tmp[k];
-	return mu;
+	return dot(nc, dir, tmp);
+}
+
+/* Moves x along the unit direction d of negative curvature, turned so that
+ * the force f at x does not oppose it, as far as the force at the trial
+ * point still pushes along d: trial moves 2^-30, 2^-29, ... of max_step
+ * (the largest particle's; at most 31 evaluations, each far cheaper than
+ * a factorization), stopping at the first where it does not, or
+ * where the energy is measurably above e0 (1e-12 relative: the sum's
+ * round-off).  The test is on the force, not the energy, because beside a
+ * saddle whose negative curvature is small the energy gained is below the
+ * round-off of the energy sum while the force along d is not.  Leaves the
+ * point reached in w->xt, its force in w->ft and energy in *et; returns
+ * 1 if it moved, 0 if not (the first trial already met no push along d,
+ * or its evaluation failed). */
+static int escape(struct dc_newton *w, const struct dc_model *m, const double *x,
+                  const double *f, double e0, double *d, double max_step, double ftol,
+                  double *tmp, struct dc_energy *et)
+{
+	const struct dc_hess *H = &w->H;
+	const int nc = H->ncol;
+	gather(H, f, tmp);
+	if (dot(nc, tmp, d) < 0.0)
+		for (int k = 0; k < nc; k++)
+			d[k] = -d[k];
+	const double tmax = max_step / max_disp(H, d);
+	double best = 0.0;
+	for (double t = tmax / 1073741824.0; t <= tmax * (1.0 + 1e-12); t *= 2.0) {
+		trial(H, m, x, d, t, ftol, w->xt);
+		struct dc_energy e;
+		if (eval(w, m, w->xt, w->ft, &e) != DC_OK)
+			break;
+		gather(H, w->ft, tmp);
+		if (!(dot(nc, tmp, d) > 0.0) || e.total > e0 + 1e-12 * fabs(e0))
+			break;
+		best = t;
+	}
+	if (best == 0.0)
+		return 0;
+	trial(H, m, x, d, best, ftol, w->xt);
+	return eval(w, m, w->xt, w->ft, et) == DC_OK;
 }
 
 void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info)
@@ -607,6 +671,18 @@ int dc_newton_is_stable(struct dc_newton *w, const struct dc_model *m, const dou
 	return factor(w, 0.0);
 }
 
+/* The trial point (w->xt, its force w->ft, energy *et) becomes the iterate
+ * x (force w->f, energy *e); returns its residual. */
+static double take_trial(struct dc_newton *w, const struct dc_model *m, double *x,
+                         struct dc_energy *e, const struct dc_energy *et)
+{
+	const size_t n3 = 3 * (size_t)m->sheet->n;
+	memcpy(x, w->xt, n3 * sizeof *x);
+	memcpy(w->f, w->ft, n3 * sizeof *x);
+	*e = *et;
+	return dc_model_residual(m, w->f);
+}
+
 int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
                        const struct dc_newton_opts *o, struct dc_min_result *r,
                        char *err)
@@ -626,6 +702,9 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 	}
 	struct dc_energy e, et;
 	int escapes = 0;
+	/* the last step was a shifted one that raised the residual (rising),
+	 * that did not halve it (slow) */
+	int rising = 0, slow = 0;
 	/* fresh: the factor held is the Hessian's at x (this iteration's);
 	 * reuse: the factor held, of an earlier x, may serve for the next
 	 * step (a chord step), which the previous step's contraction decides;
@@ -662,7 +741,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 				hessian(w, m, x);
 			h_at_x = 1;
 			double lam = 0.0;
-			if (factor_shifted(w, &lam, &r->factorizations) < 0) {
+			if (factor_shifted(w, &lam, &r->factorizations, 0) < 0) {
 				r->outcome = DC_MIN_SOLVER;
 				char st[64];
 				solver_status(w, st, sizeof st);
@@ -672,7 +751,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			fresh = 1;
 			cg_off = 0;
 		}
-		const double lam = w->lam_factor;
+		double lam = w->lam_factor;
 		if (small) {
 			if (lam == 0.0) {
 				r->outcome = DC_MIN_CONVERGED;
@@ -680,7 +759,9 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 				break;
 			}
 			/* a saddle (or a maximum): leave it downhill */
-			double mu = neg_curvature(w, p, tmp);
+			double mu = neg_curvature(w, p, tmp, 0);
+			if (mu < 0.0 && -mu < MU_SHIFT * lam)
+				w->mu_neg = -mu;
 			if (!(mu < 0.0) || escapes >= 20 || r->iterations >= o->max_iter) {
 				/* no negative curvature the factor can resolve: a
 				 * marginal point; report it converged but not stable */
@@ -689,12 +770,12 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 				break;
 			}
 			gather(H, w->f, tmp);
-			double fv = 0.0;
-			for (int k = 0; k < nc; k++)
-				fv += tmp[k] * p[k];
-			if (fv < 0)
+			if (dot(nc, tmp, p) < 0.0)
 				for (int k = 0; k < nc; k++)
 					p[k] = -p[k];
+			/* the longest step (max_step halved) that lowers the
+			 * energy measurably, either way; else as far as the force
+			 * follows the direction (escape, above) */
 			double md = max_disp(H, p);
 			int moved = 0;
 			for (double step = o->max_step; step > 1e-6 * o->max_step; step *= 0.5) {
@@ -707,6 +788,8 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 				if (moved)
 					break;
 			}
+			if (!moved)
+				moved = escape(w, m, x, w->f, e.total, p, o->max_step, o->ftol, tmp, &et);
 			escapes++;
 			r->n_negcurv++;
 			r->iterations++;
@@ -715,14 +798,57 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 				r->stable = 0;
 				break;
 			}
-			memcpy(x, w->xt, 3 * (size_t)n * sizeof *x);
-			memcpy(w->f, w->ft, 3 * (size_t)n * sizeof *x);
-			e = et;
-			res = dc_model_residual(m, w->f);
-			fresh = 0;
-			h_at_x = 0;
-			reuse = 0;
+			res = take_trial(w, m, x, &e, &et);
+			fresh = h_at_x = reuse = 0;
 			continue;
+		}
+		/* H indefinite here, away from equilibrium, and the last
+		 * (shifted) step did not halve the residual: the most negative
+		 * curvature mu of H, by a few solves with the shifted factor
+		 * (from that step where it raised the residual: mostly along the
+		 * unstable mode then). */
+		if (fresh && lam > 0.0 && slow) {
+			double mu = neg_curvature(w, p, tmp, rising);
+			/* a shift far above |mu| makes the step a short gradient
+			 * step along the unstable mode: the next shifted
+			 * factorizations start at 2 |mu| (on the paper's thinnest
+			 * sheet mu was -1e-9 to -3e-9 N/mm, the smallest shift of
+			 * the sequence 1e-8 of the mean diagonal, 7.9e-7) */
+			if (mu < 0.0 && -mu < MU_SHIFT * lam)
+				w->mu_neg = -mu;
+			/* Where the residual grew, first along the direction of
+			 * negative curvature as far as the force follows it.  The
+			 * shifted step alone leaves such a region slowly: its
+			 * component along the unstable mode grows by about 1 +
+			 * |mu| / lam an iteration (1.27 measured at a snap of the
+			 * default experiment, 15 iterations of 3 factorizations
+			 * each). */
+			if (mu < 0.0 && rising && escapes < 20 &&
+			    escape(w, m, x, w->f, e.total, p, o->max_step, o->ftol, tmp, &et)) {
+				escapes++;
+				r->n_negcurv++;
+				r->n_shifted++;
+				r->iterations++;
+				res = take_trial(w, m, x, &e, &et);
+				fresh = h_at_x = reuse = 0;
+				if (o->max_travel > 0.0 &&
+				    dc_model_max_distance(m, x, w->x0) > o->max_travel) {
+					r->outcome = DC_MIN_TRAVEL;
+					break;
+				}
+				continue;
+			}
+			/* else this step on H + 2 |mu| I */
+			if (mu < 0.0 && -mu < MU_SHIFT * lam) {
+				if (factor_shifted(w, &lam, &r->factorizations, 1) < 0) {
+					r->outcome = DC_MIN_SOLVER;
+					char st[64];
+					solver_status(w, st, sizeof st);
+					snprintf(err, DC_ERRLEN, "CHOLMOD factorization failed (%s)", st);
+					break;
+				}
+				lam = w->lam_factor;
+			}
 		}
 		if (lam > 0.0)
 			r->n_shifted++;
@@ -825,6 +951,8 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		/* keep the factorization for the next step only while a full
 		 * step contracts the residual fast enough to beat a new one */
 		reuse = o->reuse && alpha == 1.0 && res_t <= o->reuse_rate * res;
+		rising = lam > 0.0 && res_t > res;
+		slow = lam > 0.0 && res_t > 0.5 * res;
 		fresh = 0;
 		res = res_t;
 	}

@@ -16,7 +16,8 @@
  * DC_MIN_NAN, max_travel gives DC_MIN_TRAVEL at the first iterate beyond
  * it and changes nothing when no iterate goes beyond it, constrained
  * particles never move, FIRE's time-step rule, particles entering the ring
- * stop at its lip. */
+ * stop at its lip, Newton leaves a saddle along negative curvature (a
+ * buckling annulus). */
 #include <float.h>
 #include <math.h>
 #include <setjmp.h>
@@ -724,6 +725,82 @@ static void test_fire_options(void **state)
 	free(xb);
 }
 
+/* An annulus (the small sheet without the ring, clamped at r <= 2 mm)
+ * compressed by an inward radial force of 5 mN on each rim particle (r >
+ * 7 mm), just past its buckling load (flat at 4 mN, buckled to 0.34 mm at
+ * 5 mN): the flat state is a saddle.  From it with a three-fold ripple of
+ * 1 um the shifted Newton step alone leaves the saddle slowly (its
+ * unstable component grows by about 1 + |mu| / lambda an iteration): the
+ * tree before the negative-curvature step took 111 iterations and 224
+ * factorizations to the same minimum (energy equal to 12 digits), this one
+ * 60 and 79.  Asserted: a certified minimum (force < ftol, the dense
+ * Hessian's smallest eigenvalue bounded away from 0), buckled, reached
+ * through at least one negative-curvature step, in at most half the
+ * factorizations of the tree before (112). */
+static void test_buckling_escape(void **state)
+{
+	(void)state;
+	char err[DC_ERRLEN];
+	struct dc_sheet s;
+	const struct dc_sheet_params sp = { .R_p = 8.0, .q0 = 1.0, .R_c = 2.0, .E = 1000.0,
+	                                    .h = 0.1, .stretch_factor = 1.0,
+	                                    .bend_factor = 1.0 };
+	assert_int_equal(dc_sheet_build(&s, &sp, err), DC_OK);
+	const int n = s.n;
+	double *f_ext = calloc(3 * (size_t)n, sizeof *f_ext);
+	double *x = malloc(3 * (size_t)n * sizeof *x);
+	assert_non_null(f_ext);
+	assert_non_null(x);
+	for (int i = 0; i < n; i++) {
+		const double r = s.r0[i], ph = s.phi0[i];
+		if (r > 7.0) {
+			f_ext[3 * i] = -5e-3 * cos(ph);
+			f_ext[3 * i + 1] = -5e-3 * sin(ph);
+		}
+		x[3 * i] = s.x0[3 * i];
+		x[3 * i + 1] = s.x0[3 * i + 1];
+		x[3 * i + 2] = r > 2.0 ? 1e-3 * (r - 2.0) / 6.0 * cos(3.0 * ph) : 0.0;
+	}
+	const struct dc_model m = { .sheet = &s, .f_ext = f_ext, .fixed = s.clamped,
+	                            .nthreads = 1 };
+	struct dc_newton *w;
+	assert_int_equal(dc_newton_create(&w, &m, err), DC_OK);
+	struct dc_newton_opts no;
+	dc_newton_defaults(&no);
+	no.ftol = FTOL;
+	struct dc_min_result r;
+	assert_int_equal(dc_newton_minimize(w, &m, x, &no, &r, err), DC_OK);
+	dc_newton_destroy(w);
+	double zmax = 0.0;
+	for (int i = 0; i < n; i++)
+		zmax = fmax(zmax, fabs(x[3 * i + 2]));
+	int nc;
+	double *A = dense_hessian(&m, x, &nc);
+	double *F = malloc((size_t)nc * nc * sizeof *F), *G = malloc((size_t)nc * nc * sizeof *G);
+	assert_non_null(F);
+	assert_non_null(G);
+	double mu;
+	const double lmin = lambda_min_bound(A, nc, F, G, &mu);
+	print_message("  buckled annulus: %d iterations (%d shifted, %d along negative "
+	              "curvature), %d factorizations, max |z| %.3f mm, lambda_min > %.3g "
+	              "(Rayleigh %.3g) N/mm\n", r.iterations, r.n_shifted, r.n_negcurv,
+	              r.factorizations, zmax, lmin, mu);
+	assert_int_equal(r.outcome, DC_MIN_CONVERGED);
+	assert_int_equal(r.stable, 1);
+	assert_true(r.residual < FTOL);
+	assert_report_matches(&m, x, &r);
+	assert_true(lmin > 0.0);
+	assert_true(zmax > 0.1);
+	assert_true(r.n_negcurv >= 1);
+	assert_true(r.factorizations <= 112);
+	free(A);
+	free(F);
+	free(G);
+	free(f_ext);
+	free(x);
+	dc_sheet_free(&s);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
@@ -736,6 +813,7 @@ int main(void)
 		cmocka_unit_test(test_fire_nan_midway),
 		cmocka_unit_test(test_constrained_do_not_move),
 		cmocka_unit_test(test_fire_options),
+		cmocka_unit_test(test_buckling_escape),
 	};
 	return cmocka_run_group_tests_name("minimizers", tests, setup, teardown);
 }
