@@ -16,7 +16,13 @@
  *     the factor 2 covers the second-order term, the residual being
  *     1e-6 of the force scale);
  * (c) rows: E_kin and time filled, iterations = MD steps per row, the hold
- *     row after the last grid row. */
+ *     row after the last grid row.
+ *
+ * Left out of make test's sanitizer pass: under ASan + UBSan it took 611 s
+ * of that pass's 699 on a Zen 1 machine of this kind (22 s in the release
+ * build); the damped dynamics still runs under the sanitizers in
+ * cli/test_damped_resume.
+ * ctest-labels: slow */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
