@@ -12,7 +12,7 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib/harness.sh"
 
 # 5 grid rows (eps 0..0.08) and the hold row after the last
-args=(R_p=6 R_r=4 R_c=2 h=0.05 protocol=damped pull_speed=0.06 steps=4 eps_max=0.08 hold_time=0.05
+args=(R_p=6 R_r=4 R_c=2 h=0.05 protocol=damped pull_speed=0.12 steps=4 eps_max=0.08 hold_time=0.05
       dump_every=2 -j 1 -q)
 run "${args[@]}" -o ref
 check "reference damped run exits 0 ($err)" [ "$status" -eq 0 ]
