@@ -671,6 +671,15 @@ int dc_newton_is_stable(struct dc_newton *w, const struct dc_model *m, const dou
 	return factor(w, 0.0);
 }
 
+/* The outcome and message of a failed factorization. */
+static void factor_failed(const struct dc_newton *w, struct dc_min_result *r, char *err)
+{
+	char st[64];
+	r->outcome = DC_MIN_SOLVER;
+	solver_status(w, st, sizeof st);
+	snprintf(err, DC_ERRLEN, "CHOLMOD factorization failed (%s)", st);
+}
+
 /* The trial point (w->xt, its force w->ft, energy *et) becomes the iterate
  * x (force w->f, energy *e); returns its residual. */
 static double take_trial(struct dc_newton *w, const struct dc_model *m, double *x,
@@ -742,10 +751,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			h_at_x = 1;
 			double lam = 0.0;
 			if (factor_shifted(w, &lam, &r->factorizations, 0) < 0) {
-				r->outcome = DC_MIN_SOLVER;
-				char st[64];
-				solver_status(w, st, sizeof st);
-				snprintf(err, DC_ERRLEN, "CHOLMOD factorization failed (%s)", st);
+				factor_failed(w, r, err);
 				break;
 			}
 			fresh = 1;
@@ -814,7 +820,8 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			 * factorizations start at 2 |mu| (on the paper's thinnest
 			 * sheet mu was -1e-9 to -3e-9 N/mm, the smallest shift of
 			 * the sequence 1e-8 of the mean diagonal, 7.9e-7) */
-			if (mu < 0.0 && -mu < MU_SHIFT * lam)
+			const int far = mu < 0.0 && -mu < MU_SHIFT * lam;
+			if (far)
 				w->mu_neg = -mu;
 			/* Where the residual grew, first along the direction of
 			 * negative curvature as far as the force follows it.  The
@@ -839,12 +846,9 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 				continue;
 			}
 			/* else this step on H + 2 |mu| I */
-			if (mu < 0.0 && -mu < MU_SHIFT * lam) {
+			if (far) {
 				if (factor_shifted(w, &lam, &r->factorizations, 1) < 0) {
-					r->outcome = DC_MIN_SOLVER;
-					char st[64];
-					solver_status(w, st, sizeof st);
-					snprintf(err, DC_ERRLEN, "CHOLMOD factorization failed (%s)", st);
+					factor_failed(w, r, err);
 					break;
 				}
 				lam = w->lam_factor;
