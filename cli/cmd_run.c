@@ -393,6 +393,12 @@ static int run_job(int argc, char **argv, struct run_opts *po, struct cli_stop *
 		dc_rundir_close(rd, err);
 		return status;
 	}
+	if (dc_rundir_stopped_on_fail(rd) >= 0) {
+		dc_rundir_run(rd, err);   /* writes nothing, says why */
+		fprintf(stderr, "dcone run: %s\n", err);
+		dc_rundir_close(rd, err);
+		return CLI_FAIL;
+	}
 	u.progress = !o.quiet && isatty(STDERR_FILENO);
 
 	rc = dc_rundir_run(rd, err);

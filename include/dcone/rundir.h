@@ -81,10 +81,16 @@ int dc_rundir_complete(const struct dc_rundir *rd);
  *   DC_OK       the last step is done (whether every step converged:
  *               dc_rundir_all_converged)
  *   DC_EINTR    *stop was set: stopped after a step ("interrupted at step k")
- *   DC_ENOCONV  a step did not converge and on_fail = stop
+ *   DC_ENOCONV  a step did not converge and on_fail = stop (also, at once
+ *               and writing nothing, for a resumed run that ended so:
+ *               dc_rundir_stopped_on_fail)
  *   other       the run failed (a step, a file), err says which.
  * err is also written to log.txt.  On a complete run it writes nothing. */
 int dc_rundir_run(struct dc_rundir *rd, char *err);
+
+/* The step at which the run ended because it did not converge and on_fail
+ * = stop (the last row, not converged), or -1. */
+int dc_rundir_stopped_on_fail(const struct dc_rundir *rd);
 
 /* The rows of the steps done so far (the checkpoint's, then this session's). */
 const struct dc_step *dc_rundir_rows(const struct dc_rundir *rd, int *nrows);

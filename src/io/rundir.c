@@ -650,6 +650,18 @@ int dc_rundir_run(struct dc_rundir *r, char *err)
 
 	if (dc_rundir_complete(r))
 		return DC_OK;
+	const int k = dc_rundir_stopped_on_fail(r);
+	if (k >= 0) {
+		/* resuming would compute the next step from an equilibrium that
+		 * was not found, which is what on_fail = stop asked not to do */
+		snprintf(err, DC_ERRLEN,
+		         "step %d (eps %.6g) did not converge and on_fail = stop: the run ended "
+		         "there, so there is nothing to resume (a resumed run keeps its "
+		         "parameters; to go past step %d start a new run, e.g. with a smaller "
+		         "load step, a larger max_iter or on_fail = continue)",
+		         k, r->rows[r->nrows - 1].eps, k);
+		return DC_ENOCONV;
+	}
 	int rc = open_dir(r, err);
 	if (rc != DC_OK)
 		return rc;
@@ -685,6 +697,14 @@ const struct dc_step *dc_rundir_rows(const struct dc_rundir *r, int *nrows)
 int dc_rundir_first_step(const struct dc_rundir *r) { return r->first_step; }
 
 const struct dc_params *dc_rundir_params(const struct dc_rundir *r) { return &r->p; }
+
+int dc_rundir_stopped_on_fail(const struct dc_rundir *r)
+{
+	if (r->p.on_fail != DC_ON_FAIL_STOP || r->nrows == 0 ||
+	    r->rows[r->nrows - 1].converged)
+		return -1;
+	return r->rows[r->nrows - 1].step;
+}
 
 int dc_rundir_all_converged(const struct dc_rundir *r)
 {

@@ -2,7 +2,8 @@
 # dcone run end to end on a tiny sheet: the parameter table of 'dcone run -h'
 # and docs/parameters.md list the same keys; a run writes its directory;
 # its case.ini repeats it exactly; an interrupted (SIGINT, then SIGTERM) and
-# resumed run is bit-identical to an uninterrupted one; on_fail; --force.
+# resumed run is bit-identical to an uninterrupted one; on_fail (and no
+# resume past a step that stopped the run); --force.
 # Run by ctest with DCONE_BIN and DCONE_SOURCE_DIR set; by hand:
 #   DCONE_BIN=build/dcone DCONE_SOURCE_DIR=. bash tests/cli/test_run.sh
 set -euo pipefail
@@ -110,6 +111,13 @@ check "on_fail = stop: exit 1 (got $status)" [ "$status" -eq 1 ]
 check "on_fail = stop: warns" grep -q '^dcone run: warning: step 1 (eps [0-9.e-]*) did not converge' "$tmp/err"
 check "on_fail = stop: says it stopped" grep -q 'stopped after step 1 because on_fail = stop' "$tmp/err"
 check "on_fail = stop: steps 0 and 1 written" [ "$(wc -l <stop/steps.csv)" -eq 3 ]
+# resuming it would go on from the equilibrium step 1 did not find
+before=$(cat stop/steps.csv stop/checkpoint.bin stop/log.txt | cksum)
+run --resume -q -o stop
+check "on_fail = stop, --resume: exit 1 (got $status)" [ "$status" -eq 1 ]
+check "on_fail = stop, --resume: says why it does not go on: $err" grep -q '^dcone run: step 1 (eps [0-9.e-]*) did not converge and on_fail = stop: the run ended there, so there is nothing to resume' "$tmp/err"
+check "on_fail = stop, --resume: computes nothing: $(cat "$tmp/out")" [ -z "$(cat "$tmp/out")" ]
+check "on_fail = stop, --resume: the run's files unchanged" [ "$(cat stop/steps.csv stop/checkpoint.bin stop/log.txt | cksum)" = "$before" ]
 run "${tiny[@]}" steps=3 max_iter=1 -o cont
 check "on_fail = continue: exit 1 (got $status)" [ "$status" -eq 1 ]
 check "on_fail = continue: all steps written" [ "$(wc -l <cont/steps.csv)" -eq 5 ]
