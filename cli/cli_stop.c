@@ -1,4 +1,4 @@
-/* SIGINT and SIGTERM taken by a thread of their own (cli_stop.h). */
+/* SIGINT, SIGTERM and SIGHUP taken by a thread of their own (cli_stop.h). */
 #include "cli_stop.h"
 
 #include <string.h>
@@ -6,11 +6,17 @@
 
 #include "cli_util.h"
 
+/* The signals taken: SIGINT, SIGTERM, and SIGHUP unless it is ignored
+ * (nohup): a blocked signal is kept pending even where its action is to
+ * ignore it, so sigwait would take the hangup that nohup asked to ignore. */
 static void stop_signals(sigset_t *set)
 {
+	struct sigaction hup;
 	sigemptyset(set);
 	sigaddset(set, SIGINT);
 	sigaddset(set, SIGTERM);
+	if (sigaction(SIGHUP, NULL, &hup) != 0 || hup.sa_handler != SIG_IGN)
+		sigaddset(set, SIGHUP);
 }
 
 /* Signal sig has come: the first sets s->sig (and says so); a second one
@@ -43,11 +49,9 @@ static void take(struct cli_stop *s, int sig)
 static void *wait_signals(void *arg)
 {
 	struct cli_stop *s = arg;
-	sigset_t set;
-	stop_signals(&set);
 	for (;;) {
 		int sig;
-		if (sigwait(&set, &sig) == 0)
+		if (sigwait(&s->set, &sig) == 0)
 			take(s, sig);
 	}
 	return NULL;
@@ -55,7 +59,7 @@ static void *wait_signals(void *arg)
 
 static int cannot(const char *cmd, int e)
 {
-	return cli_error(cmd, "cannot take SIGINT and SIGTERM in a thread of their own: %s",
+	return cli_error(cmd, "cannot take SIGINT, SIGTERM and SIGHUP in a thread of their own: %s",
 	                 strerror(e));
 }
 
@@ -70,12 +74,11 @@ static int start_waiter(struct cli_stop *s, const char *cmd)
 
 int cli_stop_block(struct cli_stop *s, const char *cmd, const char *msg)
 {
-	sigset_t set;
-	stop_signals(&set);
+	stop_signals(&s->set);
 	atomic_init(&s->sig, 0);
 	s->msg = msg;
 	s->started = 0;
-	int e = pthread_sigmask(SIG_BLOCK, &set, &s->old);
+	int e = pthread_sigmask(SIG_BLOCK, &s->set, &s->old);
 	return e == 0 ? CLI_OK : cannot(cmd, e);
 }
 
@@ -89,11 +92,9 @@ int cli_stop_start(struct cli_stop *s, const char *cmd, const char *msg)
 
 void cli_stop_poll(struct cli_stop *s)
 {
-	sigset_t set;
-	stop_signals(&set);
 	const struct timespec now = { 0, 0 };
 	int sig;
-	while ((sig = sigtimedwait(&set, NULL, &now)) > 0)
+	while ((sig = sigtimedwait(&s->set, NULL, &now)) > 0)
 		take(s, sig);
 }
 
@@ -117,5 +118,15 @@ void cli_stop_end(struct cli_stop *s)
 
 int cli_stop_status(const struct cli_stop *s)
 {
-	return atomic_load(&s->sig) == SIGINT ? 130 : 143;
+	const int sig = atomic_load(&s->sig);
+	return 128 + (sig ? sig : SIGTERM);
+}
+
+const char *cli_stop_name(const struct cli_stop *s)
+{
+	switch (atomic_load(&s->sig)) {
+	case SIGINT: return "SIGINT";
+	case SIGHUP: return "SIGHUP";
+	default: return "SIGTERM";
+	}
 }

@@ -1,6 +1,7 @@
-/* Stopping a long command (dcone run, dcone sweep) with SIGINT or SIGTERM:
- * the first signal asks the job to stop after the step it is in, a second
- * one ends the process at once, as the signal's default action does.
+/* Stopping a long command (dcone run, dcone sweep) with SIGINT, SIGTERM or
+ * SIGHUP (the terminal closed; not where nohup ignores it): the first
+ * signal asks the job to stop after the step it is in, a second one ends
+ * the process at once, as the signal's default action does.
  *
  * Why not a signal handler: METIS, which orders every Hessian CHOLMOD
  * analyses (src/solve/newton.c, split.c), installs handlers of its own for
@@ -30,15 +31,17 @@
 #include <stdatomic.h>
 
 struct cli_stop {
-	atomic_int sig;     /* the signal that asked to stop (SIGINT, SIGTERM), 0: none;
-	                       what the library's opts.stop points to */
+	atomic_int sig;     /* the signal that asked to stop (SIGINT, SIGTERM, SIGHUP),
+	                       0: none; what the library's opts.stop points to */
+	sigset_t set;       /* the signals taken (cli_stop.c: SIGHUP only where it
+	                       is not ignored) */
 	const char *msg;    /* written to stderr on the first signal (NULL: nothing) */
 	sigset_t old;       /* the calling thread's mask before cli_stop_start */
 	pthread_t waiter;
 	int started;
 };
 
-/* Blocks SIGINT and SIGTERM in the calling thread and starts the thread
+/* Blocks SIGINT, SIGTERM and SIGHUP in the calling thread and starts the thread
  * that waits for them.  Call it before anything that may start a thread
  * (an OpenMP region, CHOLMOD, PLplot).  Returns CLI_OK, or says why not
  * ("dcone CMD: ...", cli_util.h) and returns CLI_FAIL with the mask as it
@@ -62,7 +65,11 @@ int cli_stop_start_in_child(struct cli_stop *s, const char *cmd);
  * afterwards has its default action again. */
 void cli_stop_end(struct cli_stop *s);
 
-/* 130 for SIGINT, 143 for SIGTERM: the exit status of an interrupted job. */
+/* 128 + the signal (130 for SIGINT, 143 for SIGTERM, 129 for SIGHUP): the
+ * exit status of an interrupted job. */
 int cli_stop_status(const struct cli_stop *s);
+
+/* "SIGINT", "SIGTERM" or "SIGHUP": the signal that stopped the job. */
+const char *cli_stop_name(const struct cli_stop *s);
 
 #endif /* DCONE_CLI_STOP_H */

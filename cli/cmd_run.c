@@ -5,7 +5,7 @@
  * where it came from, and exits 2 before anything is written.  The run
  * directory itself (its files, the checkpoint, the resume) is the
  * library's (dcone/rundir.h): this file parses the command line, stops
- * the run on SIGINT/SIGTERM (cli_stop.h), and prints the progress line,
+ * the run on SIGINT/SIGTERM/SIGHUP (cli_stop.h), and prints the progress line,
  * the messages and the summary. */
 #include <getopt.h>
 #include <signal.h>
@@ -46,8 +46,8 @@ static const char usage[] =
 	"  -h, --help            show this help\n"
 	"\n"
 	"Exit status: 0 every step converged, 1 a step did not converge or the run\n"
-	"failed, 2 a bad command line or parameter, 130/143 interrupted by\n"
-	"SIGINT/SIGTERM (continue with --resume).\n"
+	"failed, 2 a bad command line or parameter, 130/143/129 interrupted by\n"
+	"SIGINT/SIGTERM/SIGHUP, after the step it was in (continue with --resume).\n"
 	"\n"
 	"Parameters (docs/parameters.md explains them):\n";
 
@@ -338,15 +338,14 @@ static int run_status(struct dc_rundir *rd, int rc, const char *err, struct run_
 	if (rc == DC_EINTR) {
 		shell_quote(u->dir, q, sizeof q);
 		fprintf(stderr, "dcone run: %s; resume with: dcone run --resume -o %s\n", err, q);
-		dc_rundir_log(rd, "%s received", atomic_load(&u->stop->sig) == SIGINT ? "SIGINT"
-		                                                                      : "SIGTERM");
+		dc_rundir_log(rd, "%s received", cli_stop_name(u->stop));
 		return cli_stop_status(u->stop);
 	}
 	fprintf(stderr, "dcone run: %s\n", err);
 	return CLI_FAIL;
 }
 
-/* The command once its options are parsed, with SIGINT and SIGTERM taken
+/* The command once its options are parsed, with SIGINT, SIGTERM and SIGHUP taken
  * by stop's thread. */
 static int run_job(int argc, char **argv, struct run_opts *po, struct cli_stop *stop)
 {

@@ -48,10 +48,10 @@ static const char usage[] =
 	"  -h, --help            show this help\n"
 	"\n"
 	"Exit status: 0 every point done, 1 a point failed or did not converge (or the\n"
-	"sweep itself failed), 2 a bad command line, plan or directory, 130/143\n"
-	"interrupted by SIGINT/SIGTERM (run the same command again to resume).\n";
+	"sweep itself failed), 2 a bad command line, plan or directory, 130/143/129\n"
+	"interrupted by SIGINT/SIGTERM/SIGHUP (run the same command again to resume).\n";
 
-/* SIGINT and SIGTERM: the sweep polls for them and stays single-threaded,
+/* SIGINT, SIGTERM and SIGHUP: the sweep polls for them and stays single-threaded,
  * each forked point takes them in a thread of its own (child_start) and
  * stays silent (cli_stop.h says why). */
 static const char stop_msg[] =

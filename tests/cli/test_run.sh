@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # dcone run end to end on a tiny sheet: the parameter table of 'dcone run -h'
 # and docs/parameters.md list the same keys; a run writes its directory;
-# its case.ini repeats it exactly; an interrupted (SIGINT, then SIGTERM) and
+# its case.ini repeats it exactly; an interrupted (SIGINT, SIGTERM, SIGHUP) and
 # resumed run is bit-identical to an uninterrupted one; on_fail (and no
 # resume past a step that stopped the run); --force.
 # Run by ctest with DCONE_BIN and DCONE_SOURCE_DIR set; by hand:
@@ -94,6 +94,10 @@ if [ -n "$k" ]; then
 fi
 interrupt_at TERM b --resume -q -o b
 check "SIGTERM: exit 143 (got $status: $err)" [ "$status" -eq 143 ]
+interrupt_at HUP b --resume -q -o b
+check "SIGHUP: exit 129 (got $status: $err)" [ "$status" -eq 129 ]
+check "SIGHUP: says where it stopped: $err" grep -q '^dcone run: interrupted at step [0-9]*; resume with' "$tmp/err"
+check "SIGHUP: the log says so" grep -q "SIGHUP received" b/log.txt
 run --resume -q -o b
 check "resume exits 0 ($err)" [ "$status" -eq 0 ]
 check "resumed run = uninterrupted run (steps.csv)" [ "$(physics ref/steps.csv)" = "$(physics b/steps.csv)" ]
@@ -123,6 +127,23 @@ check "on_fail = continue: exit 1 (got $status)" [ "$status" -eq 1 ]
 check "on_fail = continue: all steps written" [ "$(wc -l <cont/steps.csv)" -eq 5 ]
 check "on_fail = continue: a warning per step" [ "$(grep -c 'did not converge' "$tmp/err")" -eq 3 ]
 check "on_fail = continue: warnings in the log" [ "$(grep -c 'did not converge' cont/log.txt)" -eq 3 ]
+
+# ---- nohup: an ignored SIGHUP stays ignored ------------------------------------
+# (a blocked signal is kept pending even where it is ignored: taken by
+# sigwait it would stop a run that nohup asked to go on)
+rm -rf n
+(trap '' HUP && exec "$DCONE_BIN" run "${long[@]}" -o n >"$tmp/out" 2>"$tmp/err") &
+pid=$!
+pids+=("$pid")
+for ((i = 0; i < 1000; i++)); do
+	[ -f n/checkpoint.bin ] && break
+	sleep 0.01
+done
+kill -s HUP "$pid" 2>/dev/null || true
+status=0
+wait "$pid" || status=$?
+check "SIGHUP ignored (nohup): the run goes on to its end, exit 0 (got $status: $(cat "$tmp/err"))" [ "$status" -eq 0 ]
+check "SIGHUP ignored (nohup): every step written" [ "$(wc -l <n/steps.csv)" -eq 10 ]
 
 # ---- --force --------------------------------------------------------------------
 echo "keep me" >a/notes.txt
