@@ -597,8 +597,8 @@ static double neg_curvature(struct dc_newton *w, double *dir, double *tmp, int f
 /* Moves x along the unit direction d of negative curvature, turned so that
  * the force f at x does not oppose it, as far as the force at the trial
  * point still pushes along d: trial moves 2^-30, 2^-29, ... of max_step
- * (the largest particle's; at most 31 evaluations, each far cheaper than
- * a factorization), stopping at the first where it does not, or
+ * (the largest particle's; at most 31 trials and one evaluation of the
+ * point taken, each far cheaper than a factorization), stopping at the first where it does not, or
  * where the energy is measurably above e0 (1e-12 relative: the sum's
  * round-off).  The test is on the force, not the energy, because beside a
  * saddle whose negative curvature is small the energy gained is below the
@@ -681,15 +681,32 @@ static void factor_failed(const struct dc_newton *w, struct dc_min_result *r, ch
 }
 
 /* The trial point (w->xt, its force w->ft, energy *et) becomes the iterate
- * x (force w->f, energy *e); returns its residual. */
-static double take_trial(struct dc_newton *w, const struct dc_model *m, double *x,
-                         struct dc_energy *e, const struct dc_energy *et)
+ * x (force w->f, energy *e). */
+static void take_trial(struct dc_newton *w, const struct dc_model *m, double *x,
+                       struct dc_energy *e, const struct dc_energy *et)
 {
 	const size_t n3 = 3 * (size_t)m->sheet->n;
 	memcpy(x, w->xt, n3 * sizeof *x);
 	memcpy(w->f, w->ft, n3 * sizeof *x);
 	*e = *et;
-	return dc_model_residual(m, w->f);
+}
+
+/* x is farther than max_travel from the starting point (if one is set). */
+static int left_start(const struct dc_newton *w, const struct dc_model *m, const double *x,
+                      const struct dc_newton_opts *o)
+{
+	return o->max_travel > 0.0 && dc_model_max_distance(m, x, w->x0) > o->max_travel;
+}
+
+/* A most negative curvature mu measured with the factor of H + lam I:
+ * where |mu| is far below lam (MU_SHIFT) the next shifted factorizations
+ * start at 2 |mu| (factor_shifted).  Returns whether it was. */
+static int far_below_shift(struct dc_newton *w, double mu, double lam)
+{
+	const int far = mu < 0.0 && -mu < MU_SHIFT * lam;
+	if (far)
+		w->mu_neg = -mu;
+	return far;
 }
 
 int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
@@ -766,8 +783,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			}
 			/* a saddle (or a maximum): leave it downhill */
 			double mu = neg_curvature(w, p, tmp, 0);
-			if (mu < 0.0 && -mu < MU_SHIFT * lam)
-				w->mu_neg = -mu;
+			far_below_shift(w, mu, lam);
 			if (!(mu < 0.0) || escapes >= 20 || r->iterations >= o->max_iter) {
 				/* no negative curvature the factor can resolve: a
 				 * marginal point; report it converged but not stable */
@@ -804,7 +820,8 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 				r->stable = 0;
 				break;
 			}
-			res = take_trial(w, m, x, &e, &et);
+			take_trial(w, m, x, &e, &et);
+			res = dc_model_residual(m, w->f);
 			fresh = h_at_x = reuse = 0;
 			continue;
 		}
@@ -820,9 +837,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			 * factorizations start at 2 |mu| (on the paper's thinnest
 			 * sheet mu was -1e-9 to -3e-9 N/mm, the smallest shift of
 			 * the sequence 1e-8 of the mean diagonal, 7.9e-7) */
-			const int far = mu < 0.0 && -mu < MU_SHIFT * lam;
-			if (far)
-				w->mu_neg = -mu;
+			const int far = far_below_shift(w, mu, lam);
 			/* Where the residual grew, first along the direction of
 			 * negative curvature as far as the force follows it.  The
 			 * shifted step alone leaves such a region slowly: its
@@ -836,10 +851,10 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 				r->n_negcurv++;
 				r->n_shifted++;
 				r->iterations++;
-				res = take_trial(w, m, x, &e, &et);
+				take_trial(w, m, x, &e, &et);
+				res = dc_model_residual(m, w->f);
 				fresh = h_at_x = reuse = 0;
-				if (o->max_travel > 0.0 &&
-				    dc_model_max_distance(m, x, w->x0) > o->max_travel) {
+				if (left_start(w, m, x, o)) {
 					r->outcome = DC_MIN_TRAVEL;
 					break;
 				}
@@ -944,11 +959,9 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 			r->outcome = DC_MIN_STALLED;
 			break;
 		}
-		memcpy(x, w->xt, 3 * (size_t)n * sizeof *x);
-		memcpy(w->f, w->ft, 3 * (size_t)n * sizeof *x);
-		e = et;
+		take_trial(w, m, x, &e, &et);
 		h_at_x = 0;
-		if (o->max_travel > 0.0 && dc_model_max_distance(m, x, w->x0) > o->max_travel) {
+		if (left_start(w, m, x, o)) {
 			r->outcome = DC_MIN_TRAVEL;
 			break;
 		}

@@ -139,7 +139,8 @@ for ((i = 0; i < 1000; i++)); do
 	[ -f n/checkpoint.bin ] && break
 	sleep 0.01
 done
-kill -s HUP "$pid" 2>/dev/null || true
+# the hangup must reach the run while it runs, or the checks below prove nothing
+kill -s HUP "$pid" 2>/dev/null || fail "SIGHUP ignored (nohup): the run had ended before the signal"
 status=0
 wait "$pid" || status=$?
 check "SIGHUP ignored (nohup): the run goes on to its end, exit 0 (got $status: $(cat "$tmp/err"))" [ "$status" -eq 0 ]
