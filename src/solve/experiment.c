@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/rng.h"
 #include "dcone/experiment.h"
 
 struct dc_experiment {
@@ -226,10 +227,7 @@ static void add_noise(const struct dc_experiment *ex, double *x)
 		return;
 	unsigned long s = 0x9E3779B97F4A7C15UL ^ (unsigned long)p->seed;
 	for (int i = 0; i < ex->sheet.n; i++) {
-		s ^= s << 13;
-		s ^= s >> 7;
-		s ^= s << 17;
-		double u = (double)(s >> 11) / 9007199254740992.0;
+		double u = dc_rng_uniform(&s);
 		if (!ex->sheet.clamped[i])
 			x[3 * i + 2] += p->noise * (2.0 * u - 1.0);
 	}

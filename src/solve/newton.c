@@ -22,6 +22,7 @@
 #include <cholmod.h>
 
 #include "core/parallel.h"
+#include "core/rng.h"
 #include "dcone/minimize.h"
 #include "solve/split.h"
 
@@ -419,14 +420,6 @@ static void hmul(const struct dc_hess *H, const double *v, double *y)
 		}
 }
 
-static double urand(unsigned long *s)
-{
-	*s ^= *s << 13;
-	*s ^= *s >> 7;
-	*s ^= *s << 17;
-	return (double)(*s >> 11) / 9007199254740992.0 - 0.5;
-}
-
 static double dot(int n, const double *a, const double *b)
 {
 	double s = 0.0;
@@ -572,7 +565,7 @@ static double neg_curvature(struct dc_newton *w, double *dir, double *tmp, int f
 	double *b = w->b->x;
 	if (!from_dir || !(dot(nc, dir, dir) > 0.0))
 		for (int k = 0; k < nc; k++)
-			dir[k] = urand(&w->rng);
+			dir[k] = dc_rng_uniform(&w->rng) - 0.5;
 	double nrm = sqrt(dot(nc, dir, dir));
 	for (int k = 0; k < nc; k++)
 		dir[k] /= nrm;
