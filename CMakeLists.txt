@@ -56,17 +56,17 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIB cholmod REQUIRED)
 find_library(SUITESPARSECONFIG_LIB suitesparseconfig REQUIRED)
 # LAPACK (dpotrf, dlauum) and BLAS for the dense separator of the two-domain
-# factorization (src/solve/split.c); the same libraries CHOLMOD calls.
+# factorization (src/linalg/split.c); the same libraries CHOLMOD calls.
 find_package(LAPACK REQUIRED)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 
 file(GLOB_RECURSE DCONE_LIB_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.c)
-# The figures' redraw scripts (src/io/figscripts/*.py) as C strings, written
-# next to each figure by src/io/figscript.c: one generated source with
+# The figures' redraw scripts (src/plot/figscripts/*.py) as C strings, written
+# next to each figure by src/plot/figscript.c: one generated source with
 # dc_figscript_NAME[] for NAME.py (bytes, 0-terminated).
-file(GLOB DCONE_FIGSCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/io/figscripts/*.py)
+file(GLOB DCONE_FIGSCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/plot/figscripts/*.py)
 set(DCONE_FIGSCRIPTS_C ${CMAKE_BINARY_DIR}/generated/figscripts.c)
 string(REPLACE ";" "|" DCONE_FIGSCRIPTS_ARG "${DCONE_FIGSCRIPTS}")
 add_custom_command(OUTPUT ${DCONE_FIGSCRIPTS_C}
@@ -113,7 +113,7 @@ foreach(lib dcone_objects dcone dcone_shared)
                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${lib} PUBLIC OpenMP::OpenMP_C ${CHOLMOD_LIB} ${SUITESPARSECONFIG_LIB} ${LAPACK_LIBRARIES}
                         PkgConfig::CJSON PkgConfig::INIH m)
-  # Figures are a feature of every run (src/io/plot.c): PLplot is required.
+  # Figures are a feature of every run (src/plot/plot.c): PLplot is required.
   target_link_libraries(${lib} PUBLIC PkgConfig::PLPLOT)
 endforeach()
 
@@ -145,6 +145,10 @@ file(GLOB DCONE_CLI_SRC CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cli/*.c)
 add_executable(dcone_cli ${DCONE_CLI_SRC})
 set_target_properties(dcone_cli PROPERTIES OUTPUT_NAME dcone)
 target_compile_options(dcone_cli PRIVATE ${DCONE_WARN})
+# The program, the tests, the fuzz targets and the benchmarks are part of
+# the project: they may include the library's internal headers (src/), which
+# a user of libdcone does not see (include/dcone is the public API).
+target_include_directories(dcone_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(dcone_cli PRIVATE dcone Threads::Threads)
 
 # The manual pages and the bash completion are written by the program from
@@ -273,7 +277,7 @@ foreach(t ${DCONE_FUZZ_TARGETS})
     set(exe ${name})
   endif()
   add_executable(${exe} ${t} ${PROJECT_SOURCE_DIR}/tests/fuzz/input.c)
-  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz)
+  target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${exe} PRIVATE ${DCONE_WARN})
   target_link_libraries(${exe} PRIVATE dcone)
   if(DCONE_FUZZ)
@@ -297,6 +301,7 @@ file(GLOB DCONE_BENCH CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.c)
 foreach(b ${DCONE_BENCH})
   get_filename_component(name ${b} NAME_WE)
   add_executable(${name} ${b})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${name} PRIVATE ${DCONE_WARN} -Wno-missing-prototypes)
   target_compile_definitions(${name} PRIVATE
     DCONE_BUILD_FLAGS="${CMAKE_BUILD_TYPE}: ${DCONE_C_FLAGS_TEXT}")

@@ -10,7 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "dcone/minimize.h"
+#include "solve/minimize.h"
 
 #include "annulus.h"
 

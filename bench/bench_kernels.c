@@ -11,7 +11,7 @@
 
 #include <omp.h>
 
-#include "dcone/model.h"
+#include "model/model.h"
 
 static double now(void)
 {

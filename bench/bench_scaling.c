@@ -25,6 +25,7 @@
 #include "dcone/dcone.h"
 #include "dcone/experiment.h"
 #include "dcone/params.h"
+#include "solve/minimize.h"
 
 static double now(void)
 {

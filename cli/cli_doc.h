@@ -1,6 +1,6 @@
 /* The manual pages and the bash completion of dcone, generated from the
  * tables the program itself answers -h from: the command table (main.c),
- * each command's -h text and the parameter table (src/core/params.c).  The
+ * each command's -h text and the parameter table (src/params/params.c).  The
  * build runs 'dcone help --man' and 'dcone help --completion bash' into
  * build/man and build/completion (CMakeLists.txt), so the installed pages
  * can never say something else than -h. */

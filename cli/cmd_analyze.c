@@ -37,15 +37,20 @@
 
 #include "dcone/dcone.h"
 #include "dcone/experiment.h"
-#include "dcone/forces.h"
-#include "dcone/io.h"
+#include "terms/forces.h"
+#include "io/atomic.h"
+#include "io/column.h"
+#include "io/dump.h"
+#include "io/input.h"
+#include "io/outdir.h"
+#include "io/steps_csv.h"
 #include "dcone/params.h"
 #include "dcone/provenance.h"
 
 #include "cli_params.h"
 #include "cli_util.h"
 #include "commands.h"
-#include "dcone/obs_out.h"
+#include "run/obs_out.h"
 
 static const char usage[] =
 	"usage: dcone analyze DIR [-o OUT] [--force] [cone_touch=VALUE] [cone_angle=ring|sheet]\n"

@@ -1,5 +1,5 @@
 /* dcone export-lammps: writes the experiment as a LAMMPS data file and input
- * deck (src/io/lammps_export.c), from the same resolved parameters as
+ * deck (src/lammps/lammps_export.c), from the same resolved parameters as
  * `dcone run` (defaults, then -c CASE.ini, then KEY=VALUE). */
 #include <errno.h>
 #include <getopt.h>
@@ -11,8 +11,8 @@
 
 #include "dcone/dcone.h"
 #include "dcone/experiment.h"
-#include "dcone/io.h"
-#include "dcone/lammps.h"
+#include "io/atomic.h"
+#include "lammps/lammps.h"
 #include "dcone/params.h"
 
 #include "cli_params.h"

@@ -10,12 +10,14 @@
 
 #include "dcone/dcone.h"
 #include "dcone/experiment.h"
-#include "dcone/io.h"
+#include "io/dump.h"
+#include "io/outdir.h"
+#include "plot/plot.h"
 #include "dcone/params.h"
 
 #include "cli_util.h"
 #include "commands.h"
-#include "dcone/obs_out.h"
+#include "run/obs_out.h"
 
 static const char usage[] =
 	"usage: dcone plot DIR [--run RUNDIR] [--format png|pdf|svg] [--per-panel]\n"

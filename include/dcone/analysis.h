@@ -11,7 +11,7 @@
 #ifndef DCONE_ANALYSIS_H
 #define DCONE_ANALYSIS_H
 
-#include "dcone/forces.h"
+#include "dcone/ring.h"
 #include "dcone/sheet.h"
 
 /* ---- the reference triangulation --------------------------------------

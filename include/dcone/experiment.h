@@ -18,9 +18,11 @@
 
 #include <stdio.h>
 
-#include "dcone/minimize.h"
-#include "dcone/model.h"
+#include "dcone/ring.h"
 #include "dcone/sheet.h"
+#include "dcone/solver_times.h"
+
+struct dc_newton;
 
 enum dc_solver_kind { DC_SOLVER_NEWTON = 0, DC_SOLVER_FIRE = 1 };
 /* The initial guess of a quasi-static load step (from step 2 on): the
@@ -37,7 +39,7 @@ enum dc_on_fail { DC_ON_FAIL_CONTINUE = 0, DC_ON_FAIL_STOP = 1 };
 enum dc_protocol { DC_PROTOCOL_QUASISTATIC = 0, DC_PROTOCOL_DAMPED = 1 };
 
 /* Every parameter of a run.  Zero in a field marked "auto" means: derive it
- * (dc_params_resolve).  The table in src/core/params.c is the one list of
+ * (dc_params_resolve).  The table in src/params/params.c is the one list of
  * keys, units, defaults and rules; docs and `dcone run -h` come from it. */
 struct dc_params {
 	/* geometry and material */

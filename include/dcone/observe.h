@@ -20,7 +20,7 @@
 #define DCONE_OBSERVE_H
 
 #include "dcone/analysis.h"
-#include "dcone/forces.h"
+#include "dcone/ring.h"
 #include "dcone/sheet.h"
 
 /* Most lifted arcs stored per step (more are counted, not stored). */

@@ -2,7 +2,7 @@
  * (experiment.h), with its type, unit, default, rule and meaning.  Every
  * list of keys (case files, KEY=VALUE, the JSON and INI outputs, the
  * fingerprint, `dcone run -h`, docs/parameters.md) is generated from, or
- * checked against, that one table in src/core/params.c.
+ * checked against, that one table in src/params/params.c.
  *
  * Where a value came from is kept in a provenance record, so that an error
  * can say so: `R_c = 16 must be smaller than R_r = 15 (from case.ini line 4)`.

@@ -9,7 +9,7 @@
  *   steps.csv       one row per load step, rewritten whole after each step
  *   snapshots/      step_NNNNNN.dump every dump_every steps, first and last
  *   vtk/            step_NNNNNN.vtu next to every snapshot and series.pvd
- *                   (parameter vtk; dcone/io.h)
+ *                   (parameter vtk; src/io/vtu.h)
  *   checkpoint.bin  the state after the last step (for a resume)
  *   log.txt         timestamped log lines
  *   cones.csv, events.csv, summary.json   the observables (obs_out.h)

@@ -9,8 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dcone/io.h"
-#include "dcone/model.h"
+#include "io/checkpoint.h"
+#include "io/steps_csv.h"
+#include "model/model.h"
 #include "dcone/observe.h"
 #include "dcone/params.h"
 #include "dcone/rundir.h"

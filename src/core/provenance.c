@@ -19,7 +19,7 @@
 
 static const char unknown[] = "unknown";
 
-/* A BLAS routine the library calls (src/solve/split.c): where it comes from
+/* A BLAS routine the library calls (src/linalg/split.c): where it comes from
  * is the BLAS of the run (Debian chooses it at run time, by alternatives). */
 void dtrmv_(const char *uplo, const char *trans, const char *diag, const int *n,
             const double *a, const int *lda, double *x, const int *incx);

@@ -9,7 +9,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/input.h"
 
 int dc_io_errno(char *err, const char *what, const char *path)
 {

@@ -1,5 +1,5 @@
 /* The binary checkpoint that --resume continues from (layout in
- * include/dcone/io.h).  Numbers are stored in native byte order, raw, so a
+ * src/io/checkpoint.h).  Numbers are stored in native byte order, raw, so a
  * restored state is bit-identical; the header's byte-order mark lets a
  * machine of the other byte order refuse the file instead of misreading it.
  * An FNV-1a 64 checksum of every byte before the trailer catches corruption
@@ -10,7 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/checkpoint.h"
+#include "io/input.h"
+#include "io/steps_csv.h"
 #include "dcone/observe.h"
 #include "dcone/params.h"
 

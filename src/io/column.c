@@ -1,5 +1,5 @@
 /* Named columns (struct dc_column), shared by steps.csv and snapshots. */
-#include "dcone/io.h"
+#include "io/column.h"
 
 int dc_column_name_ok(const char *name)
 {

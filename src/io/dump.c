@@ -21,7 +21,10 @@
 #include <sys/stat.h>
 #include <sys/types.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/column.h"
+#include "io/dump.h"
+#include "io/input.h"
 
 /* ---- writing ------------------------------------------------------------ */
 

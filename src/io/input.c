@@ -7,7 +7,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/input.h"
 
 static const char *file_kind(mode_t m)
 {

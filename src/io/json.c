@@ -2,7 +2,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
 #include "io/json.h"
 
 int dc_json_add_num(cJSON *o, const char *key, double v)

@@ -7,7 +7,8 @@
 #include <string.h>
 #include <time.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/log.h"
 
 struct dc_log {
 	FILE *f;

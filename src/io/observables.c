@@ -10,7 +10,10 @@
 
 #include <cjson/cJSON.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/input.h"
+#include "io/observables.h"
+#include "io/steps_csv.h"
 #include "io/json.h"
 
 /* ---- cones.csv ------------------------------------------------------------- */

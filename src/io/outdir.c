@@ -11,7 +11,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/outdir.h"
 
 /* ---- the lock ------------------------------------------------------------------ */
 

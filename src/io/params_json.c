@@ -8,7 +8,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
 #include "dcone/params.h"
 #include "io/json.h"
 

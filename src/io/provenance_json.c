@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
 #include "dcone/provenance.h"
 #include "io/json.h"
 

@@ -9,7 +9,12 @@
 #include <string.h>
 #include <sys/types.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/checkpoint.h"
+#include "io/column.h"
+#include "io/input.h"
+#include "dcone/observe.h"
+#include "io/steps_csv.h"
 
 #define STEP_COL(field, type, unit, doc, trailing) \
 	{ #field, unit, doc, type, offsetof(struct dc_step, field), trailing, 0 }

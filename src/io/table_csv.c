@@ -4,7 +4,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/input.h"
+#include "io/table_csv.h"
 
 struct buf {
 	char *s;

@@ -5,7 +5,9 @@
  * exactly the dump's values (docs/output.md, "VTK files"). */
 #include <string.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/dump.h"
+#include "io/vtu.h"
 
 /* Values per line of an ASCII DataArray. */
 enum { PER_LINE = 6 };

@@ -9,7 +9,7 @@
 #include <stdio.h>
 
 #include "dcone/dcone.h"
-#include "dcone/minimize.h"
+#include "solve/minimize.h"
 
 double dc_md_kinetic(const struct dc_model *m, double mass, const double *v)
 {

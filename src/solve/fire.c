@@ -61,7 +61,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dcone/minimize.h"
+#include "solve/minimize.h"
 
 void dc_fire_defaults(struct dc_fire_opts *o)
 {

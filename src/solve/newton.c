@@ -23,8 +23,8 @@
 
 #include "core/parallel.h"
 #include "core/rng.h"
-#include "dcone/minimize.h"
-#include "solve/split.h"
+#include "solve/minimize.h"
+#include "linalg/split.h"
 
 /* One CHOLMOD factorization of the whole Hessian, with its own common so
  * that two can run at once, one per thread. */

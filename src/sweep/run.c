@@ -22,7 +22,8 @@
 #include <sys/prctl.h>
 #endif
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/outdir.h"
 #include "dcone/params.h"
 #include "dcone/rundir.h"
 #include "dcone/sweep.h"

@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dcone/io.h"
+#include "io/checkpoint.h"
 
 enum { HEADER_BYTES = 24, TRAILER_BYTES = 8 };
 

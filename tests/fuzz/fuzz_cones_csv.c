@@ -4,7 +4,7 @@
 
 #include <stdlib.h>
 
-#include "dcone/io.h"
+#include "io/observables.h"
 
 static void read_cones(const char *path)
 {

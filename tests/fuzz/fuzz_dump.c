@@ -3,7 +3,7 @@
  * frame. */
 #include "input.h"
 
-#include "dcone/io.h"
+#include "io/dump.h"
 
 static void read_dump(const char *path)
 {

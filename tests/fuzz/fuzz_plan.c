@@ -1,4 +1,4 @@
-/* Fuzz target: a sweep plan (plan.ini) through dc_plan_load (src/io/plan.c
+/* Fuzz target: a sweep plan (plan.ini) through dc_plan_load (src/sweep/plan.c
  * over src/io/ini.c), then the parameters of its first points
  * (dc_plan_point) and the plan compared with itself (dc_plan_same, what a
  * resumed sweep does with its stored plan.ini). */

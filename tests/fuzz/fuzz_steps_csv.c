@@ -5,7 +5,7 @@
 
 #include <stdlib.h>
 
-#include "dcone/io.h"
+#include "io/steps_csv.h"
 
 static void read_steps(const char *path)
 {

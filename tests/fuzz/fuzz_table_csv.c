@@ -3,7 +3,7 @@
  * (src/io/table_csv.c), then a look-up of each column by name. */
 #include "input.h"
 
-#include "dcone/io.h"
+#include "io/table_csv.h"
 
 static void read_table(const char *path)
 {

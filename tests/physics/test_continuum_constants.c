@@ -75,7 +75,7 @@
 
 #include <cmocka.h>
 
-#include "dcone/minimize.h"
+#include "solve/minimize.h"
 #include "testutil.h"
 
 static const double E_MOD = 1000.0; /* [MPa] */

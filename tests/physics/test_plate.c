@@ -131,7 +131,7 @@
 
 #include <cmocka.h>
 
-#include "dcone/minimize.h"
+#include "solve/minimize.h"
 #include "testutil.h"
 
 #if defined(__SANITIZE_ADDRESS__)

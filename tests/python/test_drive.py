@@ -170,7 +170,7 @@ def test_exports_only_the_public_api():
             if line.split()[-2:-1] != ["A"]}
     assert syms and syms <= names, sorted(syms - names)
     assert {"dc_case_run", "dc_driver_step", "dc_rundir_open", "dc_version"} <= syms
-    # internal functions (src/solve/split.h, src/io/json.h) stay hidden
+    # internal functions (src/linalg/split.h, src/io/json.h) stay hidden
     assert not syms & {"dc_split_create", "dc_json_write", "dc_ini_parse"}
 
 

@@ -1,5 +1,5 @@
 /* dcone against LAMMPS (the code the paper's authors used), through the
- * files of `dcone export-lammps` (src/io/lammps_export.c):
+ * files of `dcone export-lammps` (src/lammps/lammps_export.c):
  *
  *  1. Eq. 1 itself.  For strongly deformed configurations of a small sheet
  *     (random affine stretch, large bending, per-particle noise up to 0.25
@@ -39,9 +39,10 @@
 #include <cmocka.h>
 
 #include "dcone/experiment.h"
-#include "dcone/forces.h"
-#include "dcone/io.h"
-#include "dcone/lammps.h"
+#include "terms/forces.h"
+#include "io/atomic.h"
+#include "io/dump.h"
+#include "lammps/lammps.h"
 #include "dcone/params.h"
 
 #include "testutil.h"

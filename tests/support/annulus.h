@@ -8,7 +8,7 @@
 #ifndef DCONE_ANNULUS_H
 #define DCONE_ANNULUS_H
 
-#include "dcone/model.h"
+#include "model/model.h"
 
 struct tu_annulus {
 	struct dc_sheet s;

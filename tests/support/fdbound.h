@@ -49,7 +49,7 @@
 #ifndef DCONE_FDBOUND_H
 #define DCONE_FDBOUND_H
 
-#include "dcone/forces.h"
+#include "terms/forces.h"
 
 enum { FDB_C_ROUND = 16 };
 

@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "dcone/hessian.h"
+#include "model/hessian.h"
 #include "dcone/params.h"
 
 #include "smallcase.h"

@@ -6,7 +6,7 @@
 #define DCONE_SMALLCASE_H
 
 #include "dcone/experiment.h"
-#include "dcone/model.h"
+#include "model/model.h"
 
 /* dc_params_defaults, then R_p = 6, R_r = 4, R_c = 2, h = 0.05 mm (q0 = 0.5,
  * 517 particles), eps_max = 0.04, one thread; not resolved. */

@@ -7,8 +7,8 @@
 #include <float.h>
 #include <stdint.h>
 
-#include "dcone/forces.h"
-#include "dcone/hessian.h"
+#include "terms/forces.h"
+#include "model/hessian.h"
 #include "dcone/sheet.h"
 
 /* Unit round-off of double (2^-53): the size of one rounding error. */

@@ -13,7 +13,7 @@
 #include <cmocka.h>
 
 #include "dcone/api.h"
-#include "dcone/io.h"
+#include "io/steps_csv.h"
 #include "dcone/rundir.h"
 
 #include "tmpdir.h"

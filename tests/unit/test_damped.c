@@ -35,7 +35,7 @@
 #include <cmocka.h>
 
 #include "dcone/experiment.h"
-#include "dcone/minimize.h"
+#include "solve/minimize.h"
 #include "dcone/params.h"
 
 #include "smallcase.h"

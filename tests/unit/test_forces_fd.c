@@ -27,7 +27,7 @@
 #endif
 
 #include "core/parallel.h"
-#include "dcone/model.h"
+#include "model/model.h"
 #include "fdbound.h"
 #include "testutil.h"
 

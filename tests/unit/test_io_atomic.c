@@ -17,7 +17,10 @@
 
 #include <cmocka.h>
 
-#include "dcone/io.h"
+#include "io/atomic.h"
+#include "io/checkpoint.h"
+#include "io/dump.h"
+#include "io/steps_csv.h"
 #include "tmpdir.h"
 
 static int setup_dir(void **state)

@@ -15,7 +15,8 @@
 
 #include <cmocka.h>
 
-#include "dcone/io.h"
+#include "io/checkpoint.h"
+#include "io/steps_csv.h"
 #include "testutil.h"
 #include "tmpdir.h"
 

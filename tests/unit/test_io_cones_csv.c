@@ -12,7 +12,7 @@
 
 #include <cmocka.h>
 
-#include "dcone/io.h"
+#include "io/observables.h"
 #include "tmpdir.h"
 
 static const char HEADER[] = "step,eps,index,centre,half_angle,major,lift,lo,hi\n";

@@ -20,7 +20,9 @@
 
 #include <cmocka.h>
 
-#include "dcone/io.h"
+#include "io/column.h"
+#include "io/dump.h"
+#include "io/steps_csv.h"
 #include "testutil.h"
 #include "tmpdir.h"
 

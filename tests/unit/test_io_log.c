@@ -15,7 +15,7 @@
 
 #include <cmocka.h>
 
-#include "dcone/io.h"
+#include "io/log.h"
 #include "tmpdir.h"
 
 static int setup_dir(void **state)

@@ -16,7 +16,7 @@
 
 #include <cmocka.h>
 
-#include "dcone/io.h"
+#include "io/outdir.h"
 #include "tmpdir.h"
 
 static int setup_dir(void **state)

@@ -15,7 +15,10 @@
 
 #include <cmocka.h>
 
-#include "dcone/io.h"
+#include "io/checkpoint.h"
+#include "io/column.h"
+#include "io/observables.h"
+#include "io/steps_csv.h"
 #include "testutil.h"
 #include "tmpdir.h"
 

@@ -30,7 +30,7 @@
 
 #include <cmocka.h>
 
-#include "dcone/minimize.h"
+#include "solve/minimize.h"
 #include "annulus.h"
 #include "testutil.h"
 

@@ -11,7 +11,7 @@
 
 #include <cmocka.h>
 
-#include "dcone/io.h"
+#include "plot/plot.h"
 
 enum { CAP = 40 };
 

@@ -1,4 +1,4 @@
-/* The two-domain factorization (src/solve/split.c) against a dense Cholesky
+/* The two-domain factorization (src/linalg/split.c) against a dense Cholesky
  * of the same Hessian, and Newton on two threads (split) against Newton on
  * one (one CHOLMOD factor).
  *
@@ -35,10 +35,10 @@
 
 #include <cmocka.h>
 
-#include "dcone/minimize.h"
-#include "dcone/model.h"
+#include "solve/minimize.h"
+#include "model/model.h"
 #include "smallcase.h"
-#include "solve/split.h"
+#include "linalg/split.h"
 #include "testutil.h"
 
 struct problem {

@@ -1,0 +1,524 @@
+/* Export to LAMMPS: the sheet as a data file (atom_style angle) and the
+ * experiment as an input deck with two protocols, damped dynamics and
+ * quasi-static load steps relaxed by FIRE.  src/lammps/lammps.h has the
+ * API and the mapping of constants; docs/lammps.md the user's guide. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "dcone/dcone.h"
+#include "io/atomic.h"
+#include "io/dump.h"
+#include "lammps/lammps.h"
+#include "dcone/params.h"
+
+const char dc_lammps_data_file[] = "data.dcone";
+const char dc_lammps_deck_file[] = "in.dcone";
+const char *const dc_lammps_protocol_names[] = { "damped", "fire", NULL };
+
+void dc_lammps_opts_defaults(struct dc_lammps_opts *o)
+{
+	memset(o, 0, sizeof *o);
+	o->protocol = DC_LAMMPS_DAMPED;
+	/* 0: the value dcone's damped protocol uses (md_mass, pull_speed,
+	 * md_damping, md_dt of the resolved parameters) */
+	o->density = 0.0;
+	o->pull_speed = 0.0;
+	o->damping_time = 0.0;
+	o->dt = 0.0;
+	o->data_name = dc_lammps_data_file;
+}
+
+/* ---- data file ----------------------------------------------------------- */
+
+struct data_ctx {
+	const struct dc_sheet *s;
+	const double *x;
+	double mass;
+	const double *box;
+};
+
+static int write_data(FILE *f, const char *path, void *ctx, char *err)
+{
+	const struct data_ctx *c = ctx;
+	const struct dc_sheet *s = c->s;
+	(void)path;
+	(void)err;
+
+	fprintf(f, "LAMMPS data file: dcone sheet, %d particles, %d bonds, %d triplets, "
+	        "%d clamped (dcone %s)\n\n", s->n, s->bonds.n, s->trip.n, s->n_clamped,
+	        dc_version());
+	fprintf(f, "%d atoms\n2 atom types\n%d bonds\n1 bond types\n%d angles\n"
+	        "1 angle types\n\n", s->n, s->bonds.n, s->trip.n);
+	fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n",
+	        c->box[0], c->box[1], c->box[2], c->box[3], c->box[4], c->box[5]);
+	fprintf(f, "Masses\n\n1 %.17g # free\n2 %.17g # clamped\n\n", c->mass, c->mass);
+	fprintf(f, "Atoms # angle\n\n");
+	for (int i = 0; i < s->n; i++)
+		fprintf(f, "%d 1 %d %.17g %.17g %.17g\n", i + 1, s->clamped[i] ? 2 : 1,
+		        c->x[3 * i], c->x[3 * i + 1], c->x[3 * i + 2]);
+	fprintf(f, "\nBonds\n\n");
+	for (int b = 0; b < s->bonds.n; b++)
+		fprintf(f, "%d 1 %d %d\n", b + 1, s->bonds.ij[2 * b] + 1, s->bonds.ij[2 * b + 1] + 1);
+	fprintf(f, "\nAngles\n\n");
+	for (int t = 0; t < s->trip.n; t++)
+		fprintf(f, "%d 1 %d %d %d\n", t + 1, s->trip.ijk[3 * t] + 1,
+		        s->trip.ijk[3 * t + 1] + 1, s->trip.ijk[3 * t + 2] + 1);
+	return DC_OK;
+}
+
+int dc_lammps_write_data(const char *path, const struct dc_sheet *s,
+                         const double *x, double mass, const double box[6],
+                         char *err)
+{
+	for (int i = 0; i < 3 * s->n; i++) {
+		const int a = i % 3;
+		if (!isfinite(x[i]) || x[i] < box[2 * a] || x[i] > box[2 * a + 1]) {
+			snprintf(err, DC_ERRLEN, "cannot write %.300s: coordinate %c of particle %d "
+			         "(%.6g mm) is not inside the box [%.6g, %.6g]", path, "xyz"[a],
+			         i / 3, x[i], box[2 * a], box[2 * a + 1]);
+			return DC_EINVAL;
+		}
+	}
+	if (!(mass > 0) || !isfinite(mass)) {
+		snprintf(err, DC_ERRLEN, "cannot write %.300s: mass = %g g must be > 0", path, mass);
+		return DC_EINVAL;
+	}
+	struct data_ctx c = { s, x, mass, box };
+	return dc_atomic_write(path, write_data, &c, err);
+}
+
+/* ---- derived quantities -------------------------------------------------- */
+
+static int bad_opt(char *err, const char *name, double v, const char *rule)
+{
+	snprintf(err, DC_ERRLEN, "%s = %g must be %s", name, v, rule);
+	return DC_EINVAL;
+}
+
+int dc_lammps_derive(const struct dc_params *p, const struct dc_sheet *s,
+                     const struct dc_ring *ring, const struct dc_lammps_opts *o,
+                     struct dc_lammps_derived *dv, char *err)
+{
+	if (o->protocol != DC_LAMMPS_DAMPED && o->protocol != DC_LAMMPS_FIRE) {
+		snprintf(err, DC_ERRLEN, "protocol = %d must be damped or fire", o->protocol);
+		return DC_EINVAL;
+	}
+	if (!(o->pull_speed >= 0) || !isfinite(o->pull_speed))
+		return bad_opt(err, "pull speed", o->pull_speed, ">= 0 (mm/ms; 0: pull_speed)");
+	if (!(o->damping_time >= 0) || !isfinite(o->damping_time))
+		return bad_opt(err, "damping time", o->damping_time, ">= 0 (ms; 0: 1/md_damping)");
+	if (!(o->density >= 0) || !isfinite(o->density))
+		return bad_opt(err, "density", o->density, ">= 0 (g/mm^3; 0: md_mass)");
+	if (!(o->dt >= 0) || !isfinite(o->dt))
+		return bad_opt(err, "dt", o->dt, ">= 0 (ms; 0: auto)");
+
+	/* the deck holds the damped protocol whatever p's: its values, derived
+	 * here when p's protocol left them auto */
+	struct dc_params pd = *p;
+	int rc = dc_params_resolve_damped(&pd, NULL, err);
+	if (rc != DC_OK)
+		return rc;
+	p = &pd;
+	memset(dv, 0, sizeof *dv);
+	const double q0 = s->bonds.q0;
+	dv->mass = o->density > 0 ? o->density * p->h * sqrt(3.0) / 2.0 * q0 * q0 : p->md_mass;
+	dv->pull_speed = o->pull_speed > 0 ? o->pull_speed : p->pull_speed;
+	dv->K_bond = s->bonds.k;
+	dv->r0 = q0;
+	dv->K_angle = s->trip.k;
+	/* dcone's bound (dc_md_omega_max, for md_mass), for this deck's mass */
+	dv->omega_max = dc_md_omega_max(p) * sqrt(p->md_mass / dv->mass);
+	dv->span = p->R_r - p->R_c;
+	dv->d_max = p->eps_max * dv->span;
+	dv->dd = dv->d_max / p->steps;
+	const double dt_want = o->dt > 0 ? o->dt : p->md_dt;
+	/* a whole number of MD steps per load step, so the damped table's rows
+	 * fall on dcone's load steps: lower dt to fit */
+	const double n_per = ceil(dv->dd / (dv->pull_speed * dt_want) * (1.0 - 1e-12));
+	if (n_per > 1e15 / p->steps) {
+		snprintf(err, DC_ERRLEN, "the damped run would take %.3g MD steps (pull speed "
+		         "%g mm/ms, dt %g ms): raise the pull speed", n_per * p->steps,
+		         dv->pull_speed, dt_want);
+		return DC_EINVAL;
+	}
+	dv->md_per_step = n_per < 1 ? 1 : (long)n_per;
+	dv->dt = dv->dd / (dv->pull_speed * (double)dv->md_per_step);
+	dv->md_steps = dv->md_per_step * p->steps;
+	dv->gamma = o->damping_time > 0 ? dv->mass / o->damping_time : dv->mass * p->md_damping;
+	const long frames_every = p->dump_every > 0 ? p->dump_every
+	                          : (p->steps >= 10 ? p->steps / 10 : 1);
+	dv->dump_every = dv->md_per_step * frames_every;
+	dv->comm_cutoff = 3.0 * q0;
+	dv->skin = 0.5 * q0;
+
+	/* the box: the sheet's disk (it only shrinks in projection) and, in z,
+	 * from a flap hanging straight down from the ring to the clamp's
+	 * highest point */
+	const double off = p->offset;
+	const double m = 2.0 * q0 + 0.05 * p->R_p;
+	const double L = p->R_p + off + m;
+	dv->box[0] = -L;
+	dv->box[1] = L;
+	dv->box[2] = -L;
+	dv->box[3] = L;
+	dv->box[4] = -(p->R_p + off) - m;
+	dv->box[5] = dv->d_max + ring->z_t + ring->reach + m;
+	return DC_OK;
+}
+
+/* ---- the deck ------------------------------------------------------------ */
+
+struct deck_ctx {
+	const struct dc_params *p;
+	const struct dc_sheet *s;
+	const struct dc_ring *ring;
+	const struct dc_lammps_opts *o;
+	const struct dc_lammps_derived *dv;
+};
+
+/* "variable NAME index VALUE   # comment" with aligned columns. */
+static void var_d(FILE *f, const char *name, double v, const char *comment)
+{
+	char val[40];
+	snprintf(val, sizeof val, "%.17g", v);
+	fprintf(f, "variable %-13s index %-24s # %s\n", name, val, comment);
+}
+
+static void var_l(FILE *f, const char *name, long v, const char *comment)
+{
+	char val[40];
+	snprintf(val, sizeof val, "%ld", v);
+	fprintf(f, "variable %-13s index %-24s # %s\n", name, val, comment);
+}
+
+static void var_s(FILE *f, const char *name, const char *v, const char *comment)
+{
+	fprintf(f, "variable %-13s index %-24s # %s\n", name, v, comment);
+}
+
+static void lines(FILE *f, const char *const *text)
+{
+	for (; *text; text++)
+		fprintf(f, "%s\n", *text);
+}
+
+static const char *const deck_usage[] = {
+	"#",
+	"# Run it in the directory of the data file, with -in (the deck jumps to its",
+	"# own labels, which LAMMPS cannot do on standard input):",
+	"#   lmp -in in.dcone                          the default protocol (below)",
+	"#   lmp -in in.dcone -var protocol fire       quasi-static load steps (FIRE)",
+	"#   lmp -in in.dcone -var protocol damped     damped dynamics",
+	"#   mpirun -np 2 lmp -in in.dcone ...         the same on 2 MPI ranks",
+	"#   lmp -in in.dcone -var md_steps 5000       a short damped run; any variable",
+	"#                                             below is set the same way",
+	"#",
+	"# Units: LAMMPS's 'lj' units read as mm (length), g (mass), ms (time) and",
+	"# mJ = N mm (energy): forces are in N, velocities in mm/ms = m/s, gamma in",
+	"# g/ms, the same numbers as dcone's (mm, MPa, N, mJ).",
+	"#",
+	"# Model (the paper's Eq. 1, as dcone):",
+	"#   bond_style harmonic  E = K_bond (r - r0)^2, K_bond = stretch_factor (sqrt 3/4) E h",
+	"#                        (LAMMPS's harmonic has no 1/2, nor has Eq. 1)",
+	"#   angle_style cosine   E = K_angle (1 + cos theta), K_angle = bend_factor E h^3/(8 sqrt 3)",
+	"#                        one angle per collinear triplet, the middle particle second",
+	"#   no pair style: the sheet does not touch itself (as in dcone); ghost atoms for",
+	"#   the bonds come from comm_modify cutoff",
+	"#   ring: dcone's rigid torus about the z axis (centre-line radius R_t at height",
+	"#   z_t, reach = ring_lip + contact_radius), applied by fix addforce with",
+	"#   atom-style variables that evaluate dcone's contact law; its energy is the",
+	"#   fix's energy (fix_modify energy yes), so minimize and pe include it",
+	"#",
+	"# Protocols:",
+	"#   damped  fix nve on the free atoms, fix viscous gamma, the clamp moved up at",
+	"#           pull_speed by fix move linear; md_steps = md_per_step * load_steps",
+	"#           MD steps take it to d_max",
+	"#   fire    for k = 0..load_steps: set the clamp to d = k dd (displace_atoms by",
+	"#           dd), then minimize with min_style fire until the largest force on an",
+	"#           atom (min_modify norm max) is below ftol or max_iter iterations",
+	"#",
+	"# Output (in the current directory):",
+	"#   damped.txt    one row every md_per_step MD steps (at each load step's d):",
+	"#                 md_step time d eps F E_stretch E_bend E_contact n_contact",
+	"#                 residual ke",
+	"#   damped.dump   frames every dump_every MD steps: id type x y z",
+	"#   fire.txt      one row per load step after its minimization:",
+	"#                 step d eps F E_stretch E_bend E_contact n_contact residual",
+	"#                 iterations converged",
+	"#   snapshots/step_NNNNNN.dump  (fire) load steps 0, dump_steps, ..., load_steps",
+	"#   log.lammps    LAMMPS's log (thermo output)",
+	"# d is the clamp's height [mm], eps = d / (R_r - R_c), F = -(sum of the z forces",
+	"# on the clamp atoms) [N] (dcone's reaction dE/dd at equilibrium), energies",
+	"# in mJ, residual the largest |f| on a free atom [N]; the dumps are LAMMPS",
+	"# text dumps that dcone's dump reader (dc_dump_read) and OVITO open.",
+	NULL
+};
+
+static const char *const deck_setup[] = {
+	"",
+	"# ---- system ----------------------------------------------------------------",
+	"units           lj",
+	"atom_style      angle",
+	"boundary        f f f",
+	"processors      * * 1",
+	"read_data       ${data_file}",
+	"mass            * ${mass}",
+	"group           free type 1",
+	"group           clamp type 2",
+	"bond_style      harmonic",
+	"bond_coeff      1 ${K_bond} ${r0}",
+	"angle_style     cosine",
+	"angle_coeff     1 ${K_angle}",
+	"comm_modify     cutoff ${comm_cutoff}",
+	"neighbor        ${skin} bin",
+	"neigh_modify    delay 0 every 1 check yes",
+	"atom_modify     sort 1000 ${r0}",
+	"timestep        ${dt}",
+	"",
+	"# ---- ring contact: dcone's torus -------------------------------------------",
+	"# s = in-plane radius, (u, w) = offset from the centre-line in the (s, z)",
+	"# plane, dist = |(u, w)|, delta = reach - dist > 0 the penetration; the",
+	"# force is phi'(delta) (u/dist e_s + w/dist e_z).  The string variables are",
+	"# macros, expanded into the atom-style formulas (an atom-style variable that",
+	"# refers to another one re-evaluates it over all atoms, which is slow).",
+	"# LAMMPS 2021 formulas have no two-argument max: (a < b) is 1 or 0; the",
+	"# + 1e-300 only guards 0/0.  Only atoms of the dynamic group ringzone (the",
+	"# annulus |s - R_t| < reach, |z - z_t| < reach, which holds the torus's",
+	"# reach) are evaluated.",
+	"variable ring_s    string sqrt(x*x+y*y)",
+	"variable ring_u    string (${ring_s}-${R_t})",
+	"variable ring_w    string (z-${z_t})",
+	"variable ring_dist string sqrt(${ring_u}*${ring_u}+${ring_w}*${ring_w})",
+	"variable ring_del  string ((${reach}-${ring_dist})*(${ring_dist}<${reach}))",
+	NULL
+};
+
+static const char *const ring_hertz[] = {
+	"# Hertz: E = (2/5) k delta^(5/2), phi' = k delta^(3/2)",
+	"variable ring_fn   string (${k_contact}*${ring_del}^1.5/(${ring_dist}+1e-300))",
+	"variable ring_e    atom 0.4*${k_contact}*${ring_del}^2.5",
+	NULL
+};
+
+static const char *const ring_hooke[] = {
+	"# Hooke: E = (k/2) delta^2, phi' = k delta",
+	"variable ring_fn   string (${k_contact}*${ring_del}/(${ring_dist}+1e-300))",
+	"variable ring_e    atom 0.5*${k_contact}*${ring_del}*${ring_del}",
+	NULL
+};
+
+static const char *const ring_hooke_ramp[] = {
+	"# Hooke with a ramp w: E = k delta^3/(6w), phi' = k delta^2/(2w) for delta < w,",
+	"# then E = (k/2)(delta - w/2)^2 + k w^2/24, phi' = k (delta - w/2)",
+	"variable ring_phi1 string ((${ring_del}<${ramp})*${ring_del}*${ring_del}/(2*${ramp})+(${ring_del}>=${ramp})*(${ring_del}-0.5*${ramp}))",
+	"variable ring_fn   string (${k_contact}*${ring_phi1}/(${ring_dist}+1e-300))",
+	"variable ring_e    atom ${k_contact}*((${ring_del}<${ramp})*${ring_del}^3/(6*${ramp})+(${ring_del}>=${ramp})*(0.5*(${ring_del}-0.5*${ramp})^2+${ramp}*${ramp}/24))",
+	NULL
+};
+
+static const char *const deck_common[] = {
+	"variable ring_fx   atom ${ring_fn}*${ring_u}*x/(${ring_s}+1e-300)",
+	"variable ring_fy   atom ${ring_fn}*${ring_u}*y/(${ring_s}+1e-300)",
+	"variable ring_fz   atom ${ring_fn}*${ring_w}",
+	"variable ring_on   atom ${ring_dist}<${reach}",
+	"region          ring_out cylinder z 0.0 0.0 $(v_R_t+v_reach) INF INF units box",
+	"region          ring_in cylinder z 0.0 0.0 $(v_R_t-v_reach) INF INF side out units box",
+	"region          ring_slab block INF INF INF INF $(v_z_t-v_reach) $(v_z_t+v_reach) units box",
+	"region          ring_zone intersect 3 ring_out ring_in ring_slab",
+	"group           ringzone dynamic all region ring_zone every 1",
+	"fix             ring ringzone addforce v_ring_fx v_ring_fy v_ring_fz energy v_ring_e",
+	"fix_modify      ring energy yes",
+	"",
+	"# ---- measurements ----------------------------------------------------------",
+	"# the forces before any constraint (fix hold of the fire protocol zeroes the",
+	"# clamp's), for the reaction on the clamp",
+	"fix             fstore all store/force",
+	"compute         fclamp clamp reduce sum f_fstore[3]",
+	"compute         ncontact ringzone reduce sum v_ring_on",
+	"variable        fmag atom sqrt(fx*fx+fy*fy+fz*fz)",
+	"compute         fres free reduce max v_fmag",
+	"variable        d equal xcm(clamp,z)",
+	"variable        eps equal v_d/${span}",
+	"variable        F equal -c_fclamp",
+	"variable        E_stretch equal ebond",
+	"variable        E_bend equal eangle",
+	"variable        E_contact equal f_ring",
+	"variable        n_contact equal c_ncontact",
+	"variable        residual equal c_fres",
+	"thermo_style    custom step time v_d v_F ebond eangle f_ring c_ncontact c_fres ke",
+	"thermo_modify   norm no format float %.10g",
+	"",
+	"if \"${protocol} == damped\" then \"jump SELF damped\" &",
+	"   elif \"${protocol} == fire\" \"jump SELF fire\" &",
+	"   else \"print 'in.dcone: protocol = ${protocol}: use damped or fire'\" \"quit 2\"",
+	"",
+	"# ---- damped dynamics --------------------------------------------------------",
+	"label           damped",
+	"fix             integrate free nve",
+	"fix             damp free viscous ${gamma}",
+	"fix             pull clamp move linear 0.0 0.0 ${pull_speed}",
+	"fix             table all print ${md_per_step} \"$(step) $(time:%.10g) "
+	"$(v_d:%.17g) $(v_eps:%.17g) $(v_F:%.17g) $(v_E_stretch:%.17g) $(v_E_bend:%.17g) "
+	"$(v_E_contact:%.17g) $(v_n_contact:%.0f) $(v_residual:%.10g) $(ke:%.10g)\" &",
+	"                file damped.txt screen no title &",
+	"                \"# md_step time d eps F E_stretch E_bend E_contact n_contact "
+	"residual ke\"",
+	"dump            sheet all custom ${dump_every} damped.dump id type x y z",
+	"dump_modify     sheet sort id format float %.17g",
+	"thermo          ${md_per_step}",
+	"run             ${md_steps}",
+	"jump            SELF end",
+	"",
+	"# ---- quasi-static load steps relaxed by FIRE ---------------------------------",
+	"label           fire",
+	"fix             hold clamp setforce 0.0 0.0 0.0",
+	"min_style       fire",
+	"min_modify      norm max",
+	"thermo          ${fire_thermo}",
+	"shell           mkdir snapshots",
+	"print           \"# step d eps F E_stretch E_bend E_contact n_contact residual "
+	"iterations converged\" file fire.txt screen no",
+	"variable        kk equal 0",
+	"variable        kname format kk %06.0f",
+	"variable        k loop 0 ${load_steps}",
+	"label           fire_step",
+	"variable        kk equal ${k}",
+	"if \"${k} > 0\" then \"displace_atoms clamp move 0.0 0.0 ${dd} units box\"",
+	"variable        it0 equal $(step)",
+	"minimize        0.0 ${ftol} ${max_iter} ${max_eval}",
+	"variable        conv equal v_residual<=${ftol}",
+	"print           \"${k} $(v_d:%.17g) $(v_eps:%.17g) $(v_F:%.17g) $(v_E_stretch:%.17g) "
+	"$(v_E_bend:%.17g) $(v_E_contact:%.17g) $(v_n_contact:%.0f) $(v_residual:%.10g) "
+	"$(step-v_it0:%.0f) $(v_conv:%.0f)\" append fire.txt screen no",
+	"if \"$(v_kk%v_dump_steps) == 0 || ${k} == ${load_steps}\" then &",
+	"   \"write_dump all custom snapshots/step_${kname}.dump id type x y z modify sort id "
+	"format float %.17g\"",
+	"next            k",
+	"jump            SELF fire_step",
+	"",
+	"label           end",
+	"print           \"in.dcone: protocol ${protocol} done\"",
+	NULL
+};
+
+static int write_deck(FILE *f, const char *path, void *ctx, char *err)
+{
+	const struct deck_ctx *c = ctx;
+	const struct dc_params *p = c->p;
+	const struct dc_sheet *s = c->s;
+	const struct dc_ring *r = c->ring;
+	const struct dc_lammps_derived *dv = c->dv;
+	const char *law = r->law == DC_CONTACT_HERTZ ? "hertz" : "hooke";
+	(void)path;
+	(void)err;
+
+	fprintf(f, "# in.dcone: dcone's experiment in LAMMPS (written by dcone %s "
+	        "export-lammps)\n", dc_version());
+	fprintf(f, "#\n# The sheet, clamped at its centre, is pulled up through a rigid ring.\n"
+	        "# %s: %d particles (%d clamped, type 2; the rest type 1), %d bonds,\n"
+	        "# %d collinear triplets, as dcone builds them.\n",
+	        c->o->data_name, s->n, s->n_clamped, s->bonds.n, s->trip.n);
+	lines(f, deck_usage);
+	fprintf(f, "#\n# The dcone parameters it was exported from (dcone run's case.ini):\n");
+	for (int i = 0; i < dc_params_count(); i++) {
+		char val[64];
+		const struct dc_param_info *pi = dc_params_info(i);
+		dc_params_format_value(p, i, val, sizeof val);
+		fprintf(f, "#   %-15s = %-22s %s\n", pi->key, val,
+		        strcmp(pi->unit, "-") == 0 ? "" : pi->unit);
+	}
+	fprintf(f, "# Not exported: noise/seed (dcone's initial out-of-plane noise; the\n"
+	        "# offset breaks the symmetry here), the solver settings but ftol and\n"
+	        "# fire_max_iter, threads.\n");
+
+	fprintf(f, "\n# ---- parameters (index variables: -var NAME VALUE overrides) ---------------\n");
+	var_s(f, "protocol", dc_lammps_protocol_names[c->o->protocol], "damped or fire");
+	var_s(f, "data_file", c->o->data_name, "the sheet");
+	fprintf(f, "# model\n");
+	var_d(f, "K_bond", dv->K_bond, "bond_coeff [N/mm] = stretch_factor (sqrt 3/4) E h");
+	var_d(f, "r0", dv->r0, "bond rest length = q0 [mm]");
+	var_d(f, "K_angle", dv->K_angle, "angle_coeff [mJ] = bend_factor E h^3/(8 sqrt 3)");
+	fprintf(f, "# ring (contact_law = %s)\n", law);
+	var_d(f, "R_t", r->R_t, "torus centre-line radius = R_r + reach [mm]");
+	var_d(f, "z_t", r->z_t, "its height = reach [mm]");
+	var_d(f, "reach", r->reach, "ring_lip + contact_radius [mm]");
+	var_d(f, "k_contact", r->k, r->law == DC_CONTACT_HERTZ ? "contact_k [N/mm^1.5]"
+	                                                      : "contact_k [N/mm]");
+	if (r->law == DC_CONTACT_HOOKE && r->ramp > 0)
+		var_d(f, "ramp", r->ramp, "contact_ramp [mm]");
+	fprintf(f, "# load\n");
+	var_d(f, "span", dv->span, "R_r - R_c [mm]: eps = d / span");
+	var_d(f, "d_max", dv->d_max, "eps_max span: the final clamp height [mm]");
+	var_l(f, "load_steps", p->steps, "dcone's steps");
+	var_d(f, "dd", dv->dd, "d_max / load_steps [mm]");
+	if (c->o->density > 0)
+		fprintf(f, "# dynamics (mass = density h (sqrt 3/2) q0^2, density %.17g g/mm^3)\n",
+		        c->o->density);
+	else
+		fprintf(f, "# dynamics (mass = dcone's md_mass)\n");
+	var_d(f, "mass", dv->mass, "per atom [g]");
+	var_d(f, "dt", dv->dt, "time step [ms]");
+	fprintf(f, "#   (omega_max <= %.6g 1/ms: dt omega_max = %.3g)\n", dv->omega_max,
+	        dv->dt * dv->omega_max);
+	var_d(f, "comm_cutoff", dv->comm_cutoff, "ghost-atom cutoff, 3 q0 [mm]");
+	var_d(f, "skin", dv->skin, "neighbour skin, q0/2 [mm]");
+	fprintf(f, "# damped protocol\n");
+	var_d(f, "pull_speed", dv->pull_speed, "clamp speed [mm/ms = m/s]");
+	var_d(f, "gamma", dv->gamma, "fix viscous [g/ms] = mass / damping time");
+	fprintf(f, "#   (damping time m/gamma = %.6g ms)\n", dv->mass / dv->gamma);
+	var_l(f, "md_per_step", dv->md_per_step, "MD steps per load step dd: table rows");
+	var_l(f, "md_steps", dv->md_steps, "md_per_step load_steps: the whole pull");
+	var_l(f, "dump_every", dv->dump_every, "MD steps between damped.dump frames");
+	fprintf(f, "# fire protocol\n");
+	var_d(f, "ftol", p->ftol, "largest force on an atom at convergence [N]");
+	var_l(f, "max_iter", p->fire_max_iter, "FIRE iterations per load step");
+	var_l(f, "max_eval", p->fire_max_iter, "force evaluations per load step");
+	var_l(f, "fire_thermo", 10000, "thermo output every ... iterations");
+	var_l(f, "dump_steps", p->dump_every > 0 ? p->dump_every : p->steps,
+	      "load steps between snapshots");
+
+	lines(f, deck_setup);
+	lines(f, r->law == DC_CONTACT_HERTZ ? ring_hertz
+	         : r->ramp > 0              ? ring_hooke_ramp
+	                                    : ring_hooke);
+	lines(f, deck_common);
+	return DC_OK;
+}
+
+int dc_lammps_write_deck(const char *path, const struct dc_params *p,
+                         const struct dc_sheet *s, const struct dc_ring *ring,
+                         const struct dc_lammps_opts *o,
+                         const struct dc_lammps_derived *dv, char *err)
+{
+	struct deck_ctx c = { p, s, ring, o, dv };
+	return dc_atomic_write(path, write_deck, &c, err);
+}
+
+int dc_lammps_export(const char *dir, const struct dc_experiment *ex,
+                     const struct dc_lammps_opts *o, char *err)
+{
+	const struct dc_params *p = dc_experiment_params(ex);
+	const struct dc_sheet *s = dc_experiment_sheet(ex);
+	const struct dc_ring *ring = dc_experiment_ring(ex);
+	struct dc_lammps_opts oo = *o;
+	struct dc_lammps_derived dv;
+	char path[4096];
+
+	if (!oo.data_name || !*oo.data_name)
+		oo.data_name = dc_lammps_data_file;
+	o = &oo;
+	int rc = dc_lammps_derive(p, s, ring, o, &dv, err);
+	if (rc != DC_OK)
+		return rc;
+	if (snprintf(path, sizeof path, "%s/%s", dir, o->data_name) >= (int)sizeof path) {
+		snprintf(err, DC_ERRLEN, "directory name too long: %.300s", dir);
+		return DC_EINVAL;
+	}
+	rc = dc_lammps_write_data(path, s, dc_experiment_positions(ex), dv.mass, dv.box, err);
+	if (rc != DC_OK)
+		return rc;
+	snprintf(path, sizeof path, "%s/%s", dir, dc_lammps_deck_file);
+	return dc_lammps_write_deck(path, p, s, ring, o, &dv, err);
+}
