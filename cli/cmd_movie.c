@@ -1,4 +1,4 @@
-/* dcone movie: the MP4 of a run's pull from its snapshots (plot/movie.h):
+/* dcone movie: the MP4 of a run's pull from its snapshots (run/movie.h):
  * options, the progress line and SIGINT here; the frames and ffmpeg in the
  * library. */
 #include <getopt.h>
@@ -8,7 +8,7 @@
 #include <unistd.h>
 
 #include "dcone/dcone.h"
-#include "plot/movie.h"
+#include "run/movie.h"
 
 #include "cli_stop.h"
 #include "cli_util.h"

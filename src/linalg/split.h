@@ -29,7 +29,7 @@
 #ifndef DCONE_SPLIT_H
 #define DCONE_SPLIT_H
 
-#include "model/hessian.h"
+#include "linalg/hessian.h"
 
 /* The CHOLMOD settings of every Newton factorization (ordering, supernode
  * amalgamation, no printing, a quick return when not positive definite);

@@ -6,7 +6,7 @@
 #define DCONE_MODEL_H
 
 #include "terms/forces.h"
-#include "model/hessian.h"
+#include "linalg/hessian.h"
 #include "dcone/sheet.h"
 
 struct dc_energy {

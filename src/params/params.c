@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "dcone/analysis.h"
-#include "terms/forces.h"
+#include "dcone/ring.h"
 #include "io/atomic.h"
 #include "dcone/params.h"
 #include "io/ini.h"

@@ -9,7 +9,7 @@
 #define DCONE_PLOT3D_H
 
 #include "dcone/analysis.h"
-#include "terms/forces.h"
+#include "dcone/ring.h"
 #include "dcone/sheet.h"
 
 /* What is drawn besides the positions: built once per sheet. */

@@ -7,7 +7,7 @@
 
 #include "dcone/ring.h"
 #include "dcone/sheet.h"
-#include "model/hessian.h"
+#include "linalg/hessian.h"
 
 /* The *_range kernels work in blocks of this many terms (forces.c files). */
 enum { DC_TERM_BLOCK = 64 };

@@ -1,6 +1,6 @@
 /* Fuzz target: an expression of `dcone fit --x/--y` (and of the built-in
  * relations) through dc_expr_parse (src/fit/expr.c), evaluated once.
- * The names it knows stand for columns of a table, as in src/fit/fits.c. */
+ * The names it knows stand for columns of a table, as in src/sweep/fits.c. */
 #include "input.h"
 
 #include <stdlib.h>

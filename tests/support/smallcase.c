@@ -8,7 +8,7 @@
 
 #include <cmocka.h>
 
-#include "model/hessian.h"
+#include "linalg/hessian.h"
 #include "dcone/params.h"
 
 #include "smallcase.h"

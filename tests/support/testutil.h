@@ -8,7 +8,7 @@
 #include <stdint.h>
 
 #include "terms/forces.h"
-#include "model/hessian.h"
+#include "linalg/hessian.h"
 #include "dcone/sheet.h"
 
 /* Unit round-off of double (2^-53): the size of one rounding error. */

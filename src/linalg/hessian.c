@@ -4,7 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "model/hessian.h"
+#include "linalg/hessian.h"
 
 struct pair { int q, p; }; /* p < q, free indices */
 

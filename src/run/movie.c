@@ -1,4 +1,4 @@
-/* The movie of a run (plot/movie.h).
+/* The movie of a run (run/movie.h).
  *
  * ffmpeg is started with posix_spawnp and an argument vector (no shell, so
  * a path with spaces or quotes is one argument, and "file:" in front of the
@@ -31,7 +31,7 @@
 #include "io/atomic.h"
 #include "io/dump.h"
 #include "plot/plot.h"
-#include "plot/movie.h"
+#include "run/movie.h"
 #include "run/obs_out.h"
 #include "plot/plot3d.h"
 #include "dcone/rundir.h"

@@ -1,4 +1,4 @@
-/* The movie of a run (src/plot/movie.c): an MP4 with one frame per snapshot
+/* The movie of a run (src/run/movie.c): an MP4 with one frame per snapshot
  * of the run directory, each the sheet at that step (the 3-D view of
  * plot/plot3d.h, or the view from straight above) beside the force curve
  * with a marker at that step.  The frames are drawn as PNG in memory and
