@@ -12,6 +12,7 @@
 #define DCONE_ANALYSIS_H
 
 #include "dcone/forces.h"
+#include "dcone/params.h"
 #include "dcone/sheet.h"
 
 /* ---- the reference triangulation --------------------------------------
@@ -215,8 +216,8 @@ int dc_cones_from_contacts(int n, const double *x, const unsigned char *contact,
  * 2 s_c / r on the flattened sheet).  The two differ by the sheet's
  * in-plane motion: a rigid rotation shifts the first and not the second,
  * and the material drawn inward towards the ring spreads over a wider
- * material angle in a lifted arc than it spans at the ring. */
-enum dc_cone_angle { DC_CONE_ANGLE_RING = 0, DC_CONE_ANGLE_SHEET = 1 };
+ * material angle in a lifted arc than it spans at the ring (the two:
+ * enum dc_cone_angle, dcone/params.h). */
 int dc_ring_gap_profile(const struct dc_lattice_map *m, const struct dc_ring *r,
                         const double *x, const double *x_ref, int nbin, double *g,
                         char *err);

@@ -20,89 +20,13 @@
 
 #include "dcone/minimize.h"
 #include "dcone/model.h"
+#include "dcone/params.h"
 #include "dcone/sheet.h"
 
-enum dc_solver_kind { DC_SOLVER_NEWTON = 0, DC_SOLVER_FIRE = 1 };
-/* The initial guess of a quasi-static load step (from step 2 on): the
- * secant through the last two equilibria; guarded: not through a snap,
- * a step whose equilibrium lay more than DC_SNAP_CORRECTION times the
- * clamp's increment from its initial guess (the next step then starts from
- * that equilibrium with only the clamp moved). */
-enum dc_predictor { DC_PREDICTOR_GUARDED = 0, DC_PREDICTOR_SECANT = 1 };
+/* A quasi-static step snapped when its equilibrium lay more than this
+ * times the clamp's increment from its initial guess (enum dc_predictor,
+ * dcone/params.h). */
 #define DC_SNAP_CORRECTION 10.0
-enum dc_on_fail { DC_ON_FAIL_CONTINUE = 0, DC_ON_FAIL_STOP = 1 };
-/* quasistatic: each row relaxed to equilibrium (the solver); damped: the
- * authors' damped molecular dynamics (src/solve/damped.c), each row the
- * state when the clamp, moving at pull_speed, reaches that row's d. */
-enum dc_protocol { DC_PROTOCOL_QUASISTATIC = 0, DC_PROTOCOL_DAMPED = 1 };
-
-/* Every parameter of a run.  Zero in a field marked "auto" means: derive it
- * (dc_params_resolve).  The table in src/core/params.c is the one list of
- * keys, units, defaults and rules; docs and `dcone run -h` come from it. */
-struct dc_params {
-	/* geometry and material */
-	double R_p;            /* sheet radius [mm] */
-	double R_r;            /* ring radius (innermost, as the mid-surface sees it) [mm] */
-	double R_c;            /* clamp radius [mm] */
-	double h;              /* thickness [mm] */
-	double E;              /* Young's modulus [MPa] */
-	double q0;             /* lattice spacing [mm], auto = 10 h */
-	double offset;         /* in-plane offset of the sheet centre from the ring axis [mm] */
-	double offset_angle;   /* direction of the offset from the lattice x axis [deg] */
-	double stretch_factor; /* multiplies Eq. 1's stretching constant */
-	double bend_factor;    /* multiplies Eq. 1's bending constant */
-	double noise;          /* amplitude of initial out-of-plane noise [mm] */
-	int seed;              /* seed of that noise */
-	/* ring contact */
-	double ring_lip;       /* lip (tube) radius of the ring [mm] */
-	double contact_radius; /* contact radius of a sheet particle [mm], auto = q0/2 */
-	int contact_law;       /* enum dc_contact_law */
-	double contact_k;      /* stiffness, auto = (4/3) E sqrt(reach) [N/mm^1.5 Hertz, N/mm Hooke] */
-	double contact_ramp;   /* Hooke: stiffness ramp width [mm]; auto = 0 quasistatic,
-	                          1e-3 * max penetration estimate for damped (params.c) */
-	/* load protocol */
-	double eps_max;        /* final eps = d / (R_r - R_c) */
-	int steps;             /* load steps from 0 to eps_max */
-	int protocol;          /* enum dc_protocol */
-	/* damped dynamics (protocol = damped), in the units mm, g, ms of the
-	 * LAMMPS deck (forces N, energies mJ).  auto: md_mass = 1.39e-3 h
-	 * (sqrt3/2) q0^2, md_dt = 0.5/omega_max (the one used is lowered to a
-	 * whole number of steps per load step), md_damping = omega_min,
-	 * pull_speed = 0.0005 (R_p - R_c) omega_min, hold_at_eps = eps_max
-	 * (dc_md_omega_max, dc_md_omega_min below) */
-	double md_mass;        /* particle mass [g], auto */
-	double md_dt;          /* largest time step [ms], auto */
-	double md_damping;     /* gamma of the viscous force -gamma m v [1/ms], auto */
-	double pull_speed;     /* clamp speed [mm/ms], auto */
-	double hold_at_eps;    /* the clamp stops at the first step with eps >= this, auto */
-	double hold_time;      /* and is held still this long [ms] (0: no hold) */
-	/* solver */
-	int solver;            /* enum dc_solver_kind */
-	double ftol;           /* force tolerance [N] */
-	int max_iter;          /* Newton iterations per load step */
-	long fire_max_iter;    /* FIRE iterations per load step */
-	double max_step;       /* largest particle move per iteration [mm], auto = q0 */
-	/* Newton: reuse a factorization while a full step lowers the residual
-	 * below newton_reuse times what it was (0: factorize every iteration);
-	 * unstable_bisect: bisections of the load after a snap, for the eps at
-	 * which the branch was lost */
-	double newton_reuse;
-	/* Newton: conjugate-gradient iterations per step on an earlier
-	 * factorization (0: none) */
-	int newton_pcg;
-	int predictor;         /* enum dc_predictor */
-	int unstable_bisect;
-	int on_fail;           /* enum dc_on_fail */
-	/* output */
-	int dump_every;        /* snapshot every k steps (0: first and last only) */
-	int vtk;               /* 1: each snapshot also as DIR/vtk/step_NNNNNN.vtu */
-	int threads;           /* OpenMP threads (0: all cores) */
-	/* analysis */
-	double cone_touch;     /* the sheet touches the ring where their gap is at most
-	                          this [mm]; auto = h/4 (dcone/analysis.h, cones) */
-	int cone_angle;        /* enum dc_cone_angle: the cones' angles about the ring's
-	                          axis, or in the flat sheet (dc_ring_gap_profile) */
-};
 
 /* One load step's record: one row of steps.csv. */
 struct dc_step {
@@ -144,21 +68,6 @@ struct dc_step {
 	double t_bisect_wall;  /* [s] */
 	struct dc_newton_times t;  /* Newton: the step's time by phase */
 };
-
-void dc_params_defaults(struct dc_params *p);
-
-/* The damped protocol's scales (docs/model.md, "The damped protocol"), from
- * p's material, geometry, contact and md_mass (resolved or not):
- * omega_max bounds the highest angular frequency of the sheet [1/ms],
- *   omega_max^2 = (12 (2 k_bond) + 36 k_bend/q0^2 + k_c) / m
- * (Gershgorin over six neighbours, k_c the contact stiffness at a
- * penetration of h/10; the LAMMPS deck's bound, dc_lammps_derive);
- * omega_min estimates the slowest bending mode of the free annulus [1/ms],
- *   omega_min = sqrt(B / (rho h)) (pi / (R_p - R_c))^2,
- * B = bend_factor 3 E h^3/32, rho h = m / ((sqrt3/2) q0^2). */
-extern const double dc_md_density;  /* default density 1.39e-3 g/mm^3 (PET) */
-double dc_md_omega_max(const struct dc_params *p);
-double dc_md_omega_min(const struct dc_params *p);
 
 struct dc_experiment;
 

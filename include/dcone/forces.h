@@ -6,6 +6,7 @@
 #define DCONE_FORCES_H
 
 #include "dcone/hessian.h"
+#include "dcone/params.h"
 #include "dcone/sheet.h"
 
 /* The *_range kernels work in blocks of this many terms (forces.c files). */
@@ -51,7 +52,7 @@ void dc_bend_per_particle(const struct dc_triplets *t, const double *x, double *
  * Hooke with ramp w > 0: E = k delta^3/(6w) for delta < w, then
  * (k/2)(delta - w/2)^2 + k w^2/24 (E, force and stiffness continuous).
  */
-enum dc_contact_law { DC_CONTACT_HOOKE = 0, DC_CONTACT_HERTZ = 1 };
+/* enum dc_contact_law: dcone/params.h */
 
 struct dc_ring {
 	double R_t;     /* centre-line radius [mm] */

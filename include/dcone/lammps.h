@@ -60,7 +60,7 @@ struct dc_lammps_derived {
 	double K_bond, r0;     /* bond_coeff [N/mm], [mm] */
 	double K_angle;        /* angle_coeff [mJ] */
 	double omega_max;      /* bound on the highest angular frequency [1/ms]:
-	                          dc_md_omega_max (experiment.h) for this mass */
+	                          dc_md_omega_max (params.h) for this mass */
 	double dt;             /* time step [ms] */
 	double gamma;          /* fix viscous [g/ms] */
 	double pull_speed;     /* clamp speed [mm/ms] */

@@ -1,8 +1,10 @@
-/* The parameters of a run: one table of every key of struct dc_params
- * (experiment.h), with its type, unit, default, rule and meaning.  Every
- * list of keys (case files, KEY=VALUE, the JSON and INI outputs, the
+/* The parameters of a run: struct dc_params and one table of its keys,
+ * with each key's type, unit, default, rule and meaning, both generated
+ * from the one declaration of every parameter (dcone/params_list.h).
+ * Every list of keys (case files, KEY=VALUE, the JSON and INI outputs, the
  * fingerprint, `dcone run -h`, docs/parameters.md) is generated from, or
- * checked against, that one table in src/core/params.c.
+ * checked against, that table (params.c).  This is the ground
+ * floor of the library: it includes and calls nothing above it.
  *
  * Where a value came from is kept in a provenance record, so that an error
  * can say so: `R_c = 16 must be smaller than R_r = 15 (from case.ini line 4)`.
@@ -20,8 +22,47 @@
 #include <stddef.h>
 #include <stdio.h>
 
-#include "dcone/experiment.h"
-#include "dcone/sheet.h"
+#include "dcone/dcone.h"
+
+/* The values of the ENUM keys (their names: params.c). */
+enum dc_solver_kind { DC_SOLVER_NEWTON = 0, DC_SOLVER_FIRE = 1 };
+/* The initial guess of a quasi-static load step (from step 2 on): the
+ * secant through the last two equilibria; guarded: not through a snap,
+ * a step whose equilibrium lay more than DC_SNAP_CORRECTION (experiment.h)
+ * times the clamp's increment from its initial guess (the next step then
+ * starts from that equilibrium with only the clamp moved). */
+enum dc_predictor { DC_PREDICTOR_GUARDED = 0, DC_PREDICTOR_SECANT = 1 };
+enum dc_on_fail { DC_ON_FAIL_CONTINUE = 0, DC_ON_FAIL_STOP = 1 };
+/* quasistatic: each row relaxed to equilibrium (the solver); damped: the
+ * authors' damped molecular dynamics (src/solve/damped.c), each row the
+ * state when the clamp, moving at pull_speed, reaches that row's d. */
+enum dc_protocol { DC_PROTOCOL_QUASISTATIC = 0, DC_PROTOCOL_DAMPED = 1 };
+/* The ring's contact law (dcone/forces.h). */
+enum dc_contact_law { DC_CONTACT_HOOKE = 0, DC_CONTACT_HERTZ = 1 };
+/* The cones' angles (dc_ring_gap_profile, dcone/analysis.h). */
+enum dc_cone_angle { DC_CONE_ANGLE_RING = 0, DC_CONE_ANGLE_SHEET = 1 };
+
+#define DC_PARAM_CTYPE_DOUBLE double
+#define DC_PARAM_CTYPE_INT int
+#define DC_PARAM_CTYPE_LONG long
+#define DC_PARAM_CTYPE_ENUM int
+
+/* Every parameter of a run, one field per row of dcone/params_list.h, in
+ * its order: a double, int or long (an ENUM key is an int holding one of
+ * the enums above).  Zero in a field whose default is "auto" means: derive
+ * it (dc_params_resolve). */
+struct dc_params {
+#define X(kind, key, unit, dflt, rule, names, description) DC_PARAM_CTYPE_##kind key;
+#include "dcone/params_list.h"
+#undef X
+};
+
+/* The defaults of every key (the "default" column of dcone/params_list.h). */
+void dc_params_defaults(struct dc_params *p);
+
+/* The largest R_p/q0 that dc_sheet_build takes: a sheet of about
+ * (2 pi/sqrt 3) (R_p/q0)^2 = 1.5e9 particles. */
+#define DC_SHEET_RATIO_MAX 2e4
 
 enum dc_param_type {
 	DC_PARAM_DOUBLE,
@@ -57,9 +98,6 @@ struct dc_param_info {
 	size_t offset;            /* offsetof(struct dc_params, key) */
 	const char *unit;         /* "mm", "MPa", "N", "deg"; "-" if none */
 	const char *default_text; /* as printed: "30", "hertz", "auto" */
-	double default_value;     /* 0 for auto; an enum's value for names */
-	const char *auto_text;    /* what "auto" resolves to ("10 h"), or NULL
-	                             if the key has no auto value */
 	enum dc_param_rule rule;  /* an explicit value must satisfy it (auto
 	                             fields: explicit values, the resolved one) */
 	const char *const *names; /* DC_PARAM_ENUM: names by value, NULL-ended */
@@ -71,6 +109,9 @@ int dc_params_count(void);
 const struct dc_param_info *dc_params_info(int i);
 /* Row of key (exact, case-sensitive), or -1. */
 int dc_params_index(const char *key);
+/* What "auto" resolves to for row i, as shown ("10 h"), or NULL if the key
+ * has no auto value: the text of its derivation (src/params/derive.c). */
+const char *dc_params_auto_text(int i);
 /* The rule as text: "> 0", "integer >= 1", "hooke or hertz", ... */
 void dc_params_rule_text(const struct dc_param_info *pi, char *buf, size_t len);
 
@@ -98,20 +139,21 @@ int dc_params_set(struct dc_params *p, struct dc_params_prov *prov,
                   const char *key, const char *value_text, const char *where,
                   char *err);
 
-/* Reads an INI case file (inih): one `KEY = VALUE` per line, comments
- * starting with ';' or '#' at the start of a line, or with ' ;' after a
- * value.  [Sections] may group the keys for the reader's sake but do not
- * change their meaning: a key means the same in the global section and in
- * any section, and a key may be set only once per file.  Leading blanks
- * are ignored (there are no multi-line values).  The source of
- * each key is "PATH line N".  On error (DC_EIO: cannot read the file,
+/* Reads an INI case file (inih; src/io/params_ini.c): one `KEY = VALUE`
+ * per line, comments starting with ';' or '#' at the start of a line, or
+ * with ' ;' after a value.  [Sections] may group the keys for the
+ * reader's sake but do not change their meaning: a key means the same in
+ * the global section and in any section, and a key may be set only once
+ * per file.  Leading blanks are ignored (there are no multi-line values).
+ * The source of each key is "PATH line N".  On error (DC_EIO: cannot read the file,
  * DC_EINVAL: a bad line or value) p and prov are untouched and err names
  * the file and line. */
 int dc_params_load_ini(struct dc_params *p, struct dc_params_prov *prov,
                        const char *path, char *err);
 
 /* Fills the "auto" values (q0 = 10 h, contact_radius = q0/2, contact_k from
- * the contact law, max_step = q0), marks them derived in prov (which may be
+ * the contact law, max_step = q0, cone_touch = h/4, each declared once in
+ * src/params/derive.c), marks them derived in prov (which may be
  * NULL: every value then counts as a default) and checks every key's rule
  * and the cross rules: 0 <= R_c < R_r < R_p, at least 3 lattice spacings
  * across R_r - R_c and one beyond the ring, R_p/q0 <= DC_SHEET_RATIO_MAX,
@@ -161,8 +203,8 @@ int dc_params_fingerprinted(int i);
 /* The table for `dcone run -h`: key, unit, default, rule, description. */
 int dc_params_print_help(FILE *out);
 
-/* Writes every key as `KEY = VALUE` (round-trip exact), each with its unit
- * and source as a comment, to path, atomically.  A value derived by
+/* src/io/params_ini.c: writes every key as `KEY = VALUE` (round-trip
+ * exact), each with its unit and source as a comment, to path, atomically.  A value derived by
  * dc_params_resolve (prov->derived) or left unresolved is written as
  * `auto`, with the derived value in the comment, so that a case derived from
  * the file derives it anew.  dc_params_load_ini and dc_params_resolve read
@@ -175,8 +217,23 @@ int dc_params_write_ini(const char *path, const struct dc_params *p,
  * "n_triplets" and "n_clamped" of sheet s, and (pv not NULL) the
  * "provenance" object of pv (dcone/provenance.h), written atomically. */
 struct dc_provenance;
+struct dc_sheet;
 int dc_params_write_json(const char *path, const struct dc_params *p,
                          const struct dc_sheet *s, const struct dc_provenance *pv,
                          char *err);
+
+/* The damped protocol's scales (docs/model.md, "The damped protocol"), from
+ * p's material, geometry, contact and md_mass (resolved or not; an md_mass
+ * of 0 counts as its auto value), src/params/derive.c:
+ * omega_max bounds the highest angular frequency of the sheet [1/ms],
+ *   omega_max^2 = (12 (2 k_bond) + 36 k_bend/q0^2 + k_c) / m
+ * (Gershgorin over six neighbours, k_c the contact stiffness at a
+ * penetration of h/10; the LAMMPS deck's bound, dc_lammps_derive);
+ * omega_min estimates the slowest bending mode of the free annulus [1/ms],
+ *   omega_min = sqrt(B / (rho h)) (pi / (R_p - R_c))^2,
+ * B = bend_factor 3 E h^3/32, rho h = m / ((sqrt3/2) q0^2). */
+extern const double dc_md_density;  /* default density 1.39e-3 g/mm^3 (PET) */
+double dc_md_omega_max(const struct dc_params *p);
+double dc_md_omega_min(const struct dc_params *p);
 
 #endif /* DCONE_PARAMS_H */

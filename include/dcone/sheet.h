@@ -4,6 +4,7 @@
 #define DCONE_SHEET_H
 
 #include "dcone/dcone.h"
+#include "dcone/params.h"
 
 /* Nearest-neighbour bonds.  Stretching energy (paper's Eq. 1):
  *   E_s = k * sum_b (|x_i - x_j| - q0)^2,   k = (sqrt(3)/4) E h  [N/mm]. */
@@ -55,9 +56,8 @@ struct dc_sheet {
 	struct dc_sheet_params p;
 };
 
-/* The largest R_p/q0 that dc_sheet_build takes: a sheet of about
- * (2 pi/sqrt 3) (R_p/q0)^2 = 1.5e9 particles. */
-#define DC_SHEET_RATIO_MAX 2e4
+/* The largest R_p/q0 that dc_sheet_build takes: DC_SHEET_RATIO_MAX
+ * (dcone/params.h, whose rules refuse a larger one). */
 
 /* Builds the lattice of every site with |site| <= R_p (1e-9 q0 slack), one
  * lattice direction along +x, a particle at the origin.  Clamped: every site

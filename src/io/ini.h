@@ -1,4 +1,4 @@
-/* INI files read line by line with inih, for the case files (params.c) and
+/* INI files read line by line with inih, for the case files (params_ini.c) and
  * the sweep plans (plan.c): private to libdcone.
  *
  * The file is read whole (at most DC_INI_FILE_MAX bytes, no NUL bytes) and

@@ -37,33 +37,6 @@ struct dc_experiment {
 	struct dc_md_opts md;         /* dt as used: md_dt lowered to fit */
 };
 
-const double dc_md_density = 1.39e-3;
-
-static double particle_mass(const struct dc_params *p)
-{
-	return p->md_mass > 0 ? p->md_mass
-	                      : dc_md_density * p->h * sqrt(3.0) / 2.0 * p->q0 * p->q0;
-}
-
-double dc_md_omega_max(const struct dc_params *p)
-{
-	const double k_bond = p->stretch_factor * sqrt(3.0) / 4.0 * p->E * p->h;
-	const double k_bend = p->bend_factor * p->E * p->h * p->h * p->h / (8.0 * sqrt(3.0));
-	const double pen = 0.1 * p->h;
-	const double kc = p->contact_law == DC_CONTACT_HERTZ ? 1.5 * p->contact_k * sqrt(pen)
-	                                                     : p->contact_k;
-	return sqrt((12.0 * 2.0 * k_bond + 36.0 * k_bend / (p->q0 * p->q0) + kc) /
-	            particle_mass(p));
-}
-
-double dc_md_omega_min(const struct dc_params *p)
-{
-	const double B = p->bend_factor * 3.0 * p->E * p->h * p->h * p->h / 32.0;
-	const double rho_h = particle_mass(p) / (sqrt(3.0) / 2.0 * p->q0 * p->q0);
-	const double k = M_PI / (p->R_p - p->R_c);
-	return sqrt(B / rho_h) * k * k;
-}
-
 int dc_experiment_hold_step(const struct dc_params *p)
 {
 	if (p->protocol != DC_PROTOCOL_DAMPED || !(p->hold_time > 0))

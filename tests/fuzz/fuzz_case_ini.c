@@ -1,5 +1,5 @@
 /* Fuzz target: a case file (case.ini, also a run directory's case.ini on
- * --resume) through dc_params_load_ini (src/core/params.c over the INI
+ * --resume) through dc_params_load_ini (src/io/params_ini.c over the INI
  * reader src/io/ini.c), then the rules of dc_params_resolve and the
  * fingerprint a checkpoint stores. */
 #include "input.h"

@@ -1,7 +1,7 @@
 /* The parameter table and its parsing: the table covers struct dc_params
- * field by field (read from experiment.h), every key is in `dcone run -h`'s
- * table and in docs/parameters.md, the defaults are the paper's case,
- * values parse and are refused with messages naming key, value and source,
+ * field by field (both are generated from dcone/params_list.h), every key
+ * is in `dcone run -h`'s table and in docs/parameters.md, the defaults are
+ * the paper's case and are their texts, values parse and are refused with messages naming key, value and source,
  * case files record file and line, "auto" values resolve by their formulas,
  * cross rules name both sides, and the INI, JSON and fingerprint outputs
  * read back to bit-identical values. */
@@ -19,6 +19,8 @@
 #include <cjson/cJSON.h>
 
 #include "dcone/params.h"
+#include "dcone/sheet.h"
+#include "params/derive.h"
 
 /* ---- helpers -------------------------------------------------------------- */
 
@@ -88,53 +90,36 @@ static void assert_contains(const char *text, const char *needle)
 
 /* ---- the table ------------------------------------------------------------ */
 
-/* Field names of struct dc_params, in order, from the header itself. */
-static int header_fields(char names[][64], int max)
-{
-	char path[1024];
-	snprintf(path, sizeof path, "%s/include/dcone/experiment.h", source_dir());
-	char *text = slurp(path);
-	assert_non_null(text);
-	char *s = strstr(text, "struct dc_params {");
-	assert_non_null(s);
-	char *end = strstr(s, "\n};");
-	assert_non_null(end);
-	*end = '\0';
-	int n = 0;
-	for (char *line = strchr(s, '\n'); line && *line; line = strchr(line + 1, '\n')) {
-		char type[32], name[64];
-		char *l = line + 1;
-		while (*l == ' ' || *l == '\t')
-			l++;
-		if (strncmp(l, "/*", 2) == 0 || *l == '*')
-			continue;
-		/* a declaration: its ';' on this line (not any later one) */
-		const char *eol = strchr(l, '\n');
-		const size_t len = eol ? (size_t)(eol - l) : strlen(l);
-		if (sscanf(l, "%31s %63[A-Za-z0-9_]", type, name) == 2 && memchr(l, ';', len)) {
-			assert_true(n < max);
-			snprintf(names[n++], 64, "%s", name);
-		}
-	}
-	free(text);
-	return n;
-}
+/* Field names, offsets and sizes of struct dc_params, in order, from the
+ * one list both it and the table are generated from. */
+struct field { const char *name; size_t offset, size; };
+static const struct field fields[] = {
+#define X(kind, key, unit, dflt, rule, names, description) \
+	{ #key, offsetof(struct dc_params, key), sizeof(((struct dc_params *)0)->key) },
+#include "dcone/params_list.h"
+#undef X
+};
+enum { NFIELDS = (int)(sizeof fields / sizeof fields[0]) };
 
 static void test_table_covers_struct(void **state)
 {
 	(void)state;
-	char names[DC_PARAMS_MAX + 8][64];
-	int n = header_fields(names, DC_PARAMS_MAX + 8);
+	const int n = NFIELDS;
 	assert_int_equal(n, dc_params_count());
 	size_t prev_end = 0;
 	for (int i = 0; i < n; i++) {
 		const struct dc_param_info *pi = dc_params_info(i);
-		assert_string_equal(pi->key, names[i]);
+		assert_string_equal(pi->key, fields[i].name);
+		assert_int_equal(pi->offset, fields[i].offset);
 		assert_int_equal(dc_params_index(pi->key), i);
 		size_t size = pi->type == DC_PARAM_DOUBLE ? sizeof(double)
 		            : pi->type == DC_PARAM_LONG ? sizeof(long) : sizeof(int);
-		/* in struct order, no overlap, inside the struct */
+		assert_int_equal(size, fields[i].size);
+		/* in struct order, no overlap, inside the struct, and no room for
+		 * a field the table lacks: a gap is padding, shorter than the
+		 * field after it */
 		assert_true(pi->offset >= prev_end);
+		assert_true(pi->offset - prev_end < size);
 		assert_true(pi->offset + size <= sizeof(struct dc_params));
 		prev_end = pi->offset + size;
 		assert_non_null(pi->unit);
@@ -143,8 +128,10 @@ static void test_table_covers_struct(void **state)
 		assert_int_equal(pi->type == DC_PARAM_ENUM, pi->names != NULL);
 		assert_int_equal(pi->type == DC_PARAM_ENUM, pi->rule == DC_RULE_NAME);
 		/* "auto" in the default text exactly when there is an auto rule */
-		assert_int_equal(strcmp(pi->default_text, "auto") == 0, pi->auto_text != NULL);
+		assert_int_equal(strcmp(pi->default_text, "auto") == 0, dc_params_auto_text(i) != NULL);
 	}
+	/* and after the last field, only the padding to the struct's alignment */
+	assert_true(sizeof(struct dc_params) - prev_end < _Alignof(struct dc_params));
 	assert_null(dc_params_info(n));
 	assert_null(dc_params_info(-1));
 	assert_int_equal(dc_params_index("nope"), -1);
@@ -228,6 +215,15 @@ static void test_defaults(void **state)
 	assert_int_equal(p.on_fail, DC_ON_FAIL_CONTINUE);
 	assert_int_equal(p.dump_every, 10);
 	assert_int_equal(p.threads, 1);
+
+	/* every default is its text: setting a key to it changes nothing */
+	for (int i = 0; i < dc_params_count(); i++) {
+		struct dc_params q = p;
+		char e[DC_ERRLEN];
+		const struct dc_param_info *pi = dc_params_info(i);
+		assert_int_equal(dc_params_set(&q, NULL, pi->key, pi->default_text, NULL, e), DC_OK);
+		assert_false(dc_params_differs(&p, &q, i));
+	}
 
 	/* the defaults resolve, to the documented auto values */
 	struct dc_params_prov prov;
@@ -724,6 +720,57 @@ static void test_resolve_damped_only(void **state)
 }
 
 /* The sheet's size is refused before the lattice is built, with sources. */
+/* Each auto value is declared once, for a key whose default is "auto", and
+ * reads only the keys it names (its errors name those and their sources):
+ * changing any other key leaves the value as it was, bit for bit. */
+static void test_derivations_read_what_they_name(void **state)
+{
+	(void)state;
+	struct dc_params p;
+	struct dc_params_prov prov;
+	char err[DC_ERRLEN];
+	params_ok(&p, &prov);
+	p.protocol = DC_PROTOCOL_DAMPED;
+	assert_int_equal(dc_params_resolve(&p, &prov, err), DC_OK);
+	for (int k = 0; k < dc_derivation_count(); k++) {
+		const struct dc_derivation *d = dc_derivation_get(k);
+		assert_ptr_equal(dc_derivation_of(d->row), d);
+		assert_string_equal(dc_params_info(d->row)->default_text, "auto");
+		assert_true(d->n_reads >= 1 && d->n_reads <= DC_DERIVE_READS_MAX);
+		const double v = d->value(&p);
+		for (int j = 0; j < dc_params_count(); j++) {
+			int named = j == d->row;
+			for (int r = 0; r < d->n_reads; r++)
+				named |= d->reads[r] == j;
+			if (named)
+				continue;
+			const struct dc_param_info *pi = dc_params_info(j);
+			struct dc_params q = p;
+			char *field = (char *)&q + pi->offset;
+			if (pi->type == DC_PARAM_DOUBLE) {
+				double x;
+				memcpy(&x, field, sizeof x);
+				x = x != 0 ? 1.25 * x : 1.0;
+				memcpy(field, &x, sizeof x);
+			} else if (pi->type == DC_PARAM_LONG) {
+				long x;
+				memcpy(&x, field, sizeof x);
+				x++;
+				memcpy(field, &x, sizeof x);
+			} else {
+				int x;
+				memcpy(&x, field, sizeof x);
+				x = pi->type == DC_PARAM_ENUM ? !x : x + 1;
+				memcpy(field, &x, sizeof x);
+			}
+			const double w = d->value(&q);
+			if (memcmp(&v, &w, sizeof v) != 0)
+				fail_msg("%s's auto value changes with %s, which it does not name",
+				         dc_params_info(d->row)->key, pi->key);
+		}
+	}
+}
+
 static void test_resolve_sheet_size(void **state)
 {
 	(void)state;
@@ -978,6 +1025,7 @@ int main(void)
 		cmocka_unit_test(test_resolve_auto),
 		cmocka_unit_test(test_resolve_rules),
 		cmocka_unit_test(test_resolve_damped_only),
+		cmocka_unit_test(test_derivations_read_what_they_name),
 		cmocka_unit_test(test_resolve_sheet_size),
 		cmocka_unit_test(test_format_value),
 		cmocka_unit_test(test_ini_round_trip),
