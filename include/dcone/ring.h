@@ -1,6 +1,8 @@
 #ifndef DCONE_RING_H
 #define DCONE_RING_H
 
+#include "dcone/params.h"
+
 /* The ring of the experiment: a rigid torus about the z axis: centre-line radius R_t in the
  * plane z = z_t, reach r_c = lip radius + particle contact radius.  A
  * particle at distance r from the centre-line penetrates delta = r_c - r.
@@ -9,7 +11,7 @@
  * Hooke with ramp w > 0: E = k delta^3/(6w) for delta < w, then
  * (k/2)(delta - w/2)^2 + k w^2/24 (E, force and stiffness continuous).
  */
-enum dc_contact_law { DC_CONTACT_HOOKE = 0, DC_CONTACT_HERTZ = 1 };
+/* enum dc_contact_law: dcone/params.h */
 
 struct dc_ring {
 	double R_t;     /* centre-line radius [mm] */

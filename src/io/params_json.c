@@ -11,6 +11,8 @@
 #include "io/atomic.h"
 #include "dcone/params.h"
 #include "io/json.h"
+#include "dcone/provenance.h"
+#include "dcone/sheet.h"
 
 /* Numbers go in as text of their own: cJSON prints a double with 15
  * digits whenever that reads back to within an ulp, which is not exact;

@@ -109,9 +109,9 @@ int dc_plot_draw(const char *path, int w, int h, dc_plot_draw_fn draw, void *ctx
 void dc_plot_cmap(int diverging);
 void dc_plot_cmap_rgb(int diverging, double t, double rgb[3]);
 
-/* The script that redraws a figure with matplotlib (src/io/figscript.c),
+/* The script that redraws a figure with matplotlib (src/plot/figscript.c),
  * written atomically to path and made executable: kind "force", "energy",
- * "top", "profiles" or "fit" (src/io/figscripts/KIND.py), config the
+ * "top", "profiles" or "fit" (src/plot/figscripts/KIND.py), config the
  * figure's parameters (a JSON object the script reads as CONFIG: name,
  * format, dir, ...; docs/output.md). */
 struct cJSON;
