@@ -49,7 +49,8 @@ add_compile_definitions(_POSIX_C_SOURCE=200809L _XOPEN_SOURCE=700)
 include(GNUInstallDirs)
 
 find_package(OpenMP REQUIRED COMPONENTS C)
-# the program's signal thread (cli/cli_stop.c)
+# the program's signal thread (cli/cli_stop.c) and the library's figure lock
+# (src/io/plot.c)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
@@ -114,7 +115,7 @@ foreach(lib dcone_objects dcone dcone_shared)
   target_link_libraries(${lib} PUBLIC OpenMP::OpenMP_C ${CHOLMOD_LIB} ${SUITESPARSECONFIG_LIB} ${LAPACK_LIBRARIES}
                         PkgConfig::CJSON PkgConfig::INIH m)
   # Figures are a feature of every run (src/io/plot.c): PLplot is required.
-  target_link_libraries(${lib} PUBLIC PkgConfig::PLPLOT)
+  target_link_libraries(${lib} PUBLIC PkgConfig::PLPLOT Threads::Threads)
 endforeach()
 
 # libdcone.so -> libdcone.so.0 -> libdcone.so.0.1.0.  It exports exactly the

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "cli_quiet.h"
 #include "cli_util.h"
 #include "commands.h"
 
@@ -46,6 +47,7 @@ int main(int argc, char **argv)
 		fprintf(stderr, "dcone: cannot ignore SIGXFSZ: %s\n", strerror(errno));
 		return CLI_FAIL;
 	}
+	cli_quiet_figures();
 	if (argc < 2) {
 		cmd_help_overview(stderr);
 		return CLI_USAGE;

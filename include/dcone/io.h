@@ -602,6 +602,21 @@ typedef void (*dc_plot_draw_fn)(void *ctx);
 int dc_plot_png(const char *what, int w, int h, dc_plot_draw_fn draw, void *ctx,
                 unsigned char **png, size_t *len, char *err);
 int dc_plot_draw(const char *path, int w, int h, dc_plot_draw_fn draw, void *ctx, char *err);
+/* A program's hold on its process around each figure.  PLplot draws one
+ * figure at a time in the process (its state is the process's: the
+ * library holds a lock from the first PLplot call of a figure to its
+ * last), and PLplot and the font libraries under it print some warnings
+ * straight to stderr, which the library leaves alone.  A program that owns
+ * its process may silence them: enter(ctx) is called, under that lock,
+ * before the first PLplot call of each figure and leave(ctx) after its
+ * last (the dcone program points fd 2 at /dev/null in between).  NULL
+ * (the default): none.  Set once, before any figure is drawn. */
+struct dc_plot_guard {
+	void (*enter)(void *ctx);
+	void (*leave)(void *ctx);
+	void *ctx;
+};
+void dc_plot_set_guard(const struct dc_plot_guard *g);
 /* The figures' colour maps (diverging: blue-white-red, else dark blue to
  * yellow): dc_plot_cmap makes one PLplot's cmap1 (inside draw);
  * dc_plot_cmap_rgb gives its colour at t in [0, 1] (clamped; NAN: 0.5). */

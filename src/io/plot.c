@@ -1,13 +1,35 @@
 /* Figures as PNG, PDF or SVG files (by the path's extension), drawn with
  * PLplot's cairo devices (pngcairo, pdfcairo, svgcairo; io.h).
  *
- * PLplot reports a fatal error by calling exit() after its exit handler; the
- * handler installed here jumps back into the figure function instead, which
- * then returns DC_EIO with PLplot's message.  The handler gets no pointer to
- * pass state through, so the jump buffer and the message are in static
- * storage (PLplot itself is not re-entrant: one figure at a time).  PLplot
- * writes warnings straight to stderr; stderr is pointed at /dev/null while a
- * figure is drawn so that a run's terminal stays clean.
+ * PLplot keeps its state in the process, not in an object of the caller:
+ * the current stream (plsstrm/plmkstrm), the exit handler (plsexit), the
+ * driver table and the fonts it loads once, and plinit's switch of
+ * LC_NUMERIC to "C" and back (plsave_set_locale).  So one figure is drawn
+ * at a time in the process: the figure lock (pl_lock) is held from
+ * fig_begin to the end of the page, and every PLplot call of the library
+ * is made under it (plot.c, plot3d.c and movie.c draw through the
+ * functions here; provenance.c's plgver only copies a constant).
+ *
+ * What is the figure's own is in its struct fig.  PLplot reports a fatal
+ * error by calling exit() after its exit handler; the handler installed
+ * here jumps back into the figure function instead (fig->jump), which then
+ * returns DC_EIO with PLplot's message.  The handler gets no pointer to
+ * pass the figure through, and PLplot 5.15 has no per-stream user pointer
+ * to read back in it (plsError's pointers are write-only, plgfile gives
+ * only the FILE), so the handler finds the figure through pl_fig, the
+ * figure this thread draws: thread-local, so that a PLplot error of
+ * another thread (a host program's own plot, outside the lock) never
+ * jumps into this thread's frame; there pl_fig is NULL and the handler
+ * returns, and PLplot exits as it would without dcone.  An aborted
+ * operation (plabort) writes its message into the figure's pl_err
+ * (plsError) instead of stderr.
+ *
+ * PLplot still writes some warnings straight to stderr (plwarn; the data
+ * files it does not find where PLPLOT_LIB points), and so do the font
+ * libraries under the cairo devices, with no option to turn them off.
+ * The library leaves the process's stderr alone: a program that owns its
+ * process silences them around each figure with dc_plot_set_guard (the
+ * dcone program does, cli/cli_quiet.c).
  *
  * PLplot writes the PNG through a FILE of its own and checks neither its
  * writes nor its fclose, so a full disk used to leave an empty or truncated
@@ -18,36 +40,16 @@
  * figure that cannot be written leaves the old PATH as it was and no
  * PATH.tmp, and says why: "cannot write PATH: No space left on device". */
 #include <errno.h>
-#include <fcntl.h>
 #include <math.h>
+#include <pthread.h>
 #include <setjmp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 
 #include <plplot/plplot.h>
 
 #include "dcone/io.h"
-
-/* PLplot keeps its state in the library (one current stream) and calls its
- * exit handler without a context pointer, so the way back from a PLplot
- * error must be file-static too: these two are the only such state in
- * dcone, used only while one figure is drawn (figures are not drawn from
- * several threads). */
-static jmp_buf pl_jump;
-static char pl_msg[256];
-
-static int pl_exit_handler(PLCHAR_VECTOR msg)
-{
-	snprintf(pl_msg, sizeof pl_msg, "%s", msg ? msg : "unknown error");
-	longjmp(pl_jump, 1);
-}
-
-static void pl_abort_handler(PLCHAR_VECTOR msg)
-{
-	snprintf(pl_msg, sizeof pl_msg, "%s", msg ? msg : "unknown error");
-}
 
 struct fig {
 	const char *path;
@@ -55,41 +57,66 @@ struct fig {
 	char *png;              /* its bytes (PNG, PDF or SVG), valid once mem is closed */
 	enum dc_plot_format fmt;
 	size_t len;
-	int saved_err;          /* dup of fd 2, -1 if not redirected */
+	int drawing;            /* 1 from fig_begin to the end of the page: pl_lock held */
+	jmp_buf jump;           /* where a PLplot error comes back (setjmp in the figure function) */
+	char msg[256];          /* the message of PLplot's exit */
+	PLINT pl_code;          /* plsError: 1 once an operation was aborted, */
+	char pl_err[2048];      /* and its message */
 };
 
-/* The memory stream for the PNG and PLplot's handlers. */
+/* The figure lock, the program's guard around each figure (read and
+ * written under the lock), and the figure this thread draws. */
+static pthread_mutex_t pl_lock = PTHREAD_MUTEX_INITIALIZER;
+static struct dc_plot_guard pl_guard;
+static _Thread_local struct fig *pl_fig;
+
+void dc_plot_set_guard(const struct dc_plot_guard *g)
+{
+	pthread_mutex_lock(&pl_lock);
+	pl_guard = g ? *g : (struct dc_plot_guard){ 0 };
+	pthread_mutex_unlock(&pl_lock);
+}
+
+static int pl_exit_handler(PLCHAR_VECTOR msg)
+{
+	struct fig *f = pl_fig;
+	if (!f)
+		return 1;
+	snprintf(f->msg, sizeof f->msg, "%s", msg ? msg : "unknown error");
+	longjmp(f->jump, 1);
+}
+
+/* The memory stream for the PNG, the lock and PLplot's exit handler. */
 static int fig_begin(struct fig *f, const char *path, char *err)
 {
 	f->path = path;
 	f->fmt = dc_plot_format_of(path);
 	f->png = NULL;
 	f->len = 0;
-	f->saved_err = -1;
+	f->drawing = 0;
+	f->msg[0] = '\0';
+	f->pl_code = 0;
+	f->pl_err[0] = '\0';
 	f->mem = open_memstream(&f->png, &f->len);
 	if (!f->mem) {
 		snprintf(err, DC_ERRLEN, "cannot draw %.300s: out of memory for the figure", path);
 		return DC_ENOMEM;
 	}
-	fflush(stderr);
-	int dn = open("/dev/null", O_WRONLY);
-	if (dn >= 0) {
-		f->saved_err = dup(STDERR_FILENO);
-		if (f->saved_err >= 0)
-			dup2(dn, STDERR_FILENO);
-		close(dn);
-	}
-	pl_msg[0] = '\0';
+	pthread_mutex_lock(&pl_lock);
+	f->drawing = 1;
+	pl_fig = f;
+	if (pl_guard.enter)
+		pl_guard.enter(pl_guard.ctx);
 	plsexit(pl_exit_handler);
-	plsabort(pl_abort_handler);
 	return DC_OK;
 }
 
-/* After setjmp(pl_jump): the PLplot stream itself, writing into f->mem. */
-static void fig_init(const struct fig *f, int w, int h)
+/* After setjmp(f->jump): the PLplot stream itself, writing into f->mem. */
+static void fig_init(struct fig *f, int w, int h)
 {
 	PLINT strm;
 	plmkstrm(&strm);
+	plsError(&f->pl_code, f->pl_err);
 	static const char *const device[DC_PLOT_NFORMAT] = {
 		[DC_PLOT_PNG] = "pngcairo", [DC_PLOT_PDF] = "pdfcairo", [DC_PLOT_SVG] = "svgcairo"
 	};
@@ -107,21 +134,22 @@ static void fig_init(const struct fig *f, int w, int h)
 	plfontld(1);
 }
 
-static void restore_stderr(struct fig *f)
+/* The page is done with (drawn or failed): PLplot is the next figure's. */
+static void fig_undraw(struct fig *f)
 {
-	if (f->saved_err >= 0) {
-		fflush(stderr);
-		dup2(f->saved_err, STDERR_FILENO);
-		close(f->saved_err);
-		f->saved_err = -1;
-	}
+	if (!f->drawing)
+		return;
+	plsexit(NULL);
+	if (pl_guard.leave)
+		pl_guard.leave(pl_guard.ctx);
+	pl_fig = NULL;
+	f->drawing = 0;
+	pthread_mutex_unlock(&pl_lock);
 }
 
 static void fig_release(struct fig *f)
 {
-	restore_stderr(f);
-	plsexit(NULL);
-	plsabort(NULL);
+	fig_undraw(f);
 	if (f->mem)
 		fclose(f->mem);
 	f->mem = NULL;
@@ -162,7 +190,7 @@ static int fig_finish(struct fig *f, char *err)
 	pleop();          /* pngcairo writes the PNG into f->mem here, */
 	plsfile(NULL);    /* then the stream is ours again: plend1 must not close it */
 	plend1();         /* pdfcairo and svgcairo here */
-	restore_stderr(f);
+	fig_undraw(f);
 	FILE *m = f->mem;
 	f->mem = NULL;
 	int bad = ferror(m);
@@ -189,11 +217,15 @@ static int fig_end(struct fig *f, char *err)
 	return rc;
 }
 
+/* After a PLplot exit: its stream is left as it is (PLplot's state after
+ * an exit is not known, so plend1 is not called); the next figure's
+ * plmkstrm takes a stream of its own, and the abandoned one, whose
+ * plsError pointers are f's, is never made current again. */
 static int fig_fail(struct fig *f, char *err)
 {
 	plsfile(NULL);    /* the failed stream must not write into or close f->mem */
 	fig_release(f);
-	snprintf(err, DC_ERRLEN, "cannot draw %.300s: PLplot: %.180s", f->path, pl_msg);
+	snprintf(err, DC_ERRLEN, "cannot draw %.300s: PLplot: %.180s", f->path, f->msg);
 	return DC_EIO;
 }
 
@@ -205,7 +237,7 @@ static int fig_draw(struct fig *f, const char *what, int w, int h, dc_plot_draw_
 	int rc = fig_begin(f, what, err);
 	if (rc != DC_OK)
 		return rc;
-	if (setjmp(pl_jump))
+	if (setjmp(f->jump))
 		return fig_fail(f, err);
 	fig_init(f, w, h);
 	draw(ctx);
@@ -548,7 +580,7 @@ int dc_plot_force(const char *path, const struct dc_plot_series *s, char *err)
 	int rc = fig_begin(&f, path, err);
 	if (rc != DC_OK)
 		return rc;
-	if (setjmp(pl_jump))
+	if (setjmp(f.jump))
 		return fig_fail(&f, err);
 	fig_init(&f, 1150, 700);
 	range(s->n, s->eps, &x.lo, &x.hi);
@@ -620,7 +652,7 @@ int dc_plot_energy(const char *path, const struct dc_plot_series *s, char *err)
 	int rc = fig_begin(&f, path, err);
 	if (rc != DC_OK)
 		return rc;
-	if (setjmp(pl_jump))
+	if (setjmp(f.jump))
 		return fig_fail(&f, err);
 	fig_init(&f, 1150, 700);
 	range(s->n, s->eps, &x.lo, &x.hi);
@@ -866,7 +898,7 @@ int dc_plot_top(const char *path, const struct dc_plot_state *st, int nstate,
 	int rc = fig_begin(&f, path, err);
 	if (rc != DC_OK)
 		return rc;
-	if (setjmp(pl_jump))
+	if (setjmp(f.jump))
 		return fig_fail(&f, err);
 	/* panels of 560 px, 110 px on the left for the y axis, a bar of 190 px
 	 * after each panel (per_panel) or after the last */
@@ -934,7 +966,7 @@ int dc_plot_profiles(const char *path, const struct dc_plot_state *st, int nstat
 	int rc = fig_begin(&f, path, err);
 	if (rc != DC_OK)
 		return rc;
-	if (setjmp(pl_jump))
+	if (setjmp(f.jump))
 		return fig_fail(&f, err);
 	const int ph = 270, top = 100, bottom = 30, H = top + nstate * ph + bottom;
 	fig_init(&f, 1000, H);
@@ -999,7 +1031,7 @@ int dc_plot_fit(const char *path, const struct dc_plot_fit *f, char *err)
 		free(ly);
 		return rc;
 	}
-	if (setjmp(pl_jump)) {
+	if (setjmp(fg.jump)) {
 		free(lx);
 		free(ly);
 		return fig_fail(&fg, err);
