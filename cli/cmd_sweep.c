@@ -188,6 +188,13 @@ static void child_start(void *ctx)
 		_exit(CLI_FAIL);
 }
 
+/* In a point's process: the point could not be run or recorded. */
+static void on_point_error(void *ctx, int k, const char *err)
+{
+	(void)ctx;
+	fprintf(stderr, "dcone sweep: point %d: %s\n", k, err);
+}
+
 static void progress_clear(struct ui *u)
 {
 	if (u->shown) {
@@ -422,7 +429,7 @@ int cmd_sweep(int argc, char **argv)
 	struct dc_sweep_opts so = {
 		.jobs = o.jobs, .retry_failed = o.retry, .stop = &stop.sig,
 		.poll = poll_signals, .child_start = child_start, .progress = on_progress,
-		.point_end = on_point_end,
+		.point_end = on_point_end, .point_error = on_point_error,
 		.ctx = &u,
 	};
 	if (resumed && !o.quiet)

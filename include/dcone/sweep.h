@@ -188,6 +188,10 @@ struct dc_sweep_opts {
 	void (*progress)(void *ctx, const struct dc_sweep_counts *c);
 	/* When point k has ended (NULL: none). */
 	void (*point_end)(void *ctx, int k, const struct dc_point_result *res);
+	/* In point k's process, when the point could not be run or recorded
+	 * (err: why; NULL: none): the sweep then records it as failed, with
+	 * the process's exit status. */
+	void (*point_error)(void *ctx, int k, const char *err);
 	void *ctx;
 };
 

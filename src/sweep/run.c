@@ -1,6 +1,7 @@
 /* Running the points of a sweep: one point in this process
  * (dc_sweep_run_point, what a forked child and a SLURM task do), and the
- * pool of forked children (dc_sweep_run).  dcone/sweep.h.
+ * pool of forked children (dc_sweep_run; the processes themselves are
+ * sweep/process.h's).  dcone/sweep.h.
  *
  * Why fork and not exec of 'dcone run --resume': a child runs the
  * library's dc_rundir directly, with the parameters the plan gives it, so
@@ -9,23 +10,18 @@
  * to decode.  The parent runs no OpenMP region, CHOLMOD or PLplot before it
  * forks, so a child starts from a clean slate. */
 #include <errno.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/types.h>
-#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
-#ifdef __linux__
-#include <sys/prctl.h>
-#endif
 
 #include "dcone/io.h"
 #include "dcone/params.h"
 #include "dcone/rundir.h"
 #include "dcone/sweep.h"
+#include "sweep/process.h"
 
 /* ---- one point --------------------------------------------------------------- */
 
@@ -158,51 +154,43 @@ int dc_sweep_run_point(const struct dc_plan *pl, const char *dir, int k, int ret
 
 /* ---- the pool of children ------------------------------------------------------- */
 
-struct child {
-	pid_t pid;
-	int k;
-};
-
 /* Exit statuses of a child. */
 enum { CHILD_RECORDED = 0, CHILD_ERROR = 1, CHILD_INTERRUPTED = 3 };
 
-static void child_main(const struct dc_plan *pl, const char *dir, int k,
-                       const struct dc_sweep_opts *o, pid_t parent)
+/* What a child runs: point k of the sweep in dir. */
+struct point_job {
+	const struct dc_plan *pl;
+	const char *dir;
+	const struct dc_sweep_opts *o;
+	int k;
+};
+
+static int point_main(void *ctx)
 {
+	const struct point_job *j = ctx;
+	const struct dc_sweep_opts *o = j->o;
 	struct dc_point_result res;
 	char err[DC_ERRLEN];
-	/* a group of its own: a Ctrl-C at the terminal reaches the sweep only,
-	 * which passes it on once (a second signal would end the step at once) */
-	setpgid(0, 0);
-#ifdef __linux__
-	/* if the sweep dies, its points stop after their step, as on SIGTERM */
-	prctl(PR_SET_PDEATHSIG, SIGTERM);
-	if (getppid() != parent)
-		_exit(CHILD_INTERRUPTED);
-#else
-	(void)parent;
-#endif
 	if (o->child_start)
 		o->child_start(o->ctx);
-	int rc = dc_sweep_run_point(pl, dir, k, o->retry_failed, o->stop, &res, err);
-	if (rc != DC_OK && rc != DC_EINTR)
-		fprintf(stderr, "dcone sweep: point %d: %s\n", k, err);
-	fflush(stderr);
-	_exit(rc == DC_OK ? CHILD_RECORDED : rc == DC_EINTR ? CHILD_INTERRUPTED : CHILD_ERROR);
+	int rc = dc_sweep_run_point(j->pl, j->dir, j->k, o->retry_failed, o->stop, &res, err);
+	if (rc != DC_OK && rc != DC_EINTR && o->point_error)
+		o->point_error(o->ctx, j->k, err);
+	return rc == DC_OK ? CHILD_RECORDED : rc == DC_EINTR ? CHILD_INTERRUPTED : CHILD_ERROR;
 }
 
 /* A child that ended without recording its point (killed, crashed, or
  * failed to write point.json): the point fails, with the reason. */
-static void record_lost(const char *dir, int k, int wstatus)
+static void record_lost(const char *dir, int k, const struct dc_proc_end *e)
 {
 	struct dc_point_result res = { DC_POINT_FAILED, "" };
 	char err[DC_ERRLEN];
-	if (WIFSIGNALED(wstatus))
+	if (e->signal)
 		snprintf(res.message, sizeof res.message, "the point's process was killed by "
-		         "signal %d (%s)", WTERMSIG(wstatus), strsignal(WTERMSIG(wstatus)));
+		         "signal %d (%s)", e->signal, strsignal(e->signal));
 	else
 		snprintf(res.message, sizeof res.message, "the point's process exited with status %d "
-		         "without recording the point", WEXITSTATUS(wstatus));
+		         "without recording the point", e->status);
 	dc_point_result_write(dir, k, &res, err);
 }
 
@@ -233,13 +221,14 @@ int dc_sweep_run(const struct dc_plan *pl, const char *dir, const struct dc_swee
                  struct dc_sweep_counts *c, char *err)
 {
 	const int jobs = o->jobs > 0 ? o->jobs : 1;
-	struct child *ch = calloc((size_t)jobs, sizeof *ch);
+	pid_t *pid = calloc((size_t)jobs, sizeof *pid);     /* a slot's child, 0: free */
+	int *point = calloc((size_t)jobs, sizeof *point);   /* and its point */
 	int *todo = malloc((size_t)pl->npoints * sizeof *todo);
 	int ntodo = 0, next = 0, nrun = 0, rc = DC_OK, stopping = 0;
-	const pid_t self = getpid();
 
-	if (!ch || !todo) {
-		free(ch);
+	if (!pid || !point || !todo) {
+		free(pid);
+		free(point);
 		free(todo);
 		snprintf(err, DC_ERRLEN, "out of memory");
 		return DC_ENOMEM;
@@ -260,28 +249,25 @@ int dc_sweep_run(const struct dc_plan *pl, const char *dir, const struct dc_swee
 		if (!stopping && o->stop && atomic_load(o->stop)) {
 			stopping = 1;
 			for (int i = 0; i < jobs; i++)
-				if (ch[i].pid > 0)
-					kill(ch[i].pid, SIGTERM);
+				if (pid[i] > 0)
+					dc_proc_stop(pid[i]);
 		}
 		/* start points while there is room */
 		while (!stopping && nrun < jobs && next < ntodo) {
 			int slot = 0;
-			while (ch[slot].pid > 0)
+			while (pid[slot] > 0)
 				slot++;
 			pick_free_point(dir, todo, next, ntodo);
-			fflush(stdout);
-			fflush(stderr);
-			pid_t pid = fork();
-			if (pid < 0) {
-				snprintf(err, DC_ERRLEN, "cannot fork a process for point %d: %s",
-				         todo[next], strerror(errno));
+			struct point_job job = { pl, dir, o, todo[next] };
+			char msg[DC_ERRLEN];
+			if (dc_proc_start(&pid[slot], point_main, &job, CHILD_INTERRUPTED, msg) != DC_OK) {
+				pid[slot] = 0;
+				snprintf(err, DC_ERRLEN, "cannot fork a process for point %d: %.400s",
+				         todo[next], msg);
 				rc = DC_EIO;
 				break;
 			}
-			if (pid == 0)
-				child_main(pl, dir, todo[next], o, self);
-			ch[slot].pid = pid;
-			ch[slot].k = todo[next++];
+			point[slot] = todo[next++];
 			nrun++;
 			c->running = nrun;
 			if (o->progress)
@@ -291,37 +277,29 @@ int dc_sweep_run(const struct dc_plan *pl, const char *dir, const struct dc_swee
 			break;
 		/* polled, so that a stop (o->poll, *stop at the top of the loop)
 		 * is seen within a tenth of a second */
-		int wstatus;
-		pid_t pid = waitpid(-1, &wstatus, WNOHANG);
-		if (pid == 0 || (pid < 0 && errno == EINTR)) {
+		int slot;
+		struct dc_proc_end end;
+		char msg[DC_ERRLEN];
+		if (dc_proc_reap(pid, jobs, &slot, &end, msg) != DC_OK) {
+			snprintf(err, DC_ERRLEN, "cannot wait for the points' processes: %.400s", msg);
+			rc = DC_EIO;
+			break;
+		}
+		if (slot < 0) {
 			struct timespec ts = { 0, 100000000 };
 			nanosleep(&ts, NULL);
 			continue;
 		}
-		if (pid < 0) {
-			snprintf(err, DC_ERRLEN, "cannot wait for the points' processes: %s",
-			         strerror(errno));
-			rc = DC_EIO;
-			break;
-		}
-		int slot = -1;
-		for (int i = 0; i < jobs; i++)
-			if (ch[i].pid == pid)
-				slot = i;
-		if (slot < 0)
-			continue;
-		int k = ch[slot].k;
-		ch[slot].pid = 0;
+		int k = point[slot];
+		pid[slot] = 0;
 		nrun--;
-		int code = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
-		if (code != CHILD_RECORDED && code != CHILD_INTERRUPTED &&
-		    !(stopping && WIFSIGNALED(wstatus) && WTERMSIG(wstatus) == SIGTERM))
-			record_lost(dir, k, wstatus);
+		if (end.status != CHILD_RECORDED && end.status != CHILD_INTERRUPTED &&
+		    !(stopping && dc_proc_stopped(&end)))
+			record_lost(dir, k, &end);
 		rc = dc_sweep_collect(pl, dir, c, err);
 		c->running = nrun;
-		if (code != CHILD_INTERRUPTED && o->point_end) {
+		if (end.status != CHILD_INTERRUPTED && o->point_end) {
 			struct dc_point_result res;
-			char msg[DC_ERRLEN];
 			if (dc_point_result_read(dir, k, &res, msg) == DC_OK &&
 			    res.status != DC_POINT_PENDING)
 				o->point_end(o->ctx, k, &res);
@@ -332,17 +310,17 @@ int dc_sweep_run(const struct dc_plan *pl, const char *dir, const struct dc_swee
 	/* an error of the sweep itself: stop the points still running */
 	if (nrun > 0) {
 		for (int i = 0; i < jobs; i++)
-			if (ch[i].pid > 0)
-				kill(ch[i].pid, SIGTERM);
+			if (pid[i] > 0)
+				dc_proc_stop(pid[i]);
 		for (int i = 0; i < jobs; i++)
-			if (ch[i].pid > 0)
-				while (waitpid(ch[i].pid, NULL, 0) < 0 && errno == EINTR)
-					;
+			if (pid[i] > 0)
+				dc_proc_wait(pid[i]);
 		char msg[DC_ERRLEN];
 		dc_sweep_collect(pl, dir, c, msg);
 	}
 	c->running = 0;
-	free(ch);
+	free(pid);
+	free(point);
 	free(todo);
 	if (rc == DC_OK && stopping) {
 		snprintf(err, DC_ERRLEN, "interrupted");
