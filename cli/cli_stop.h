@@ -4,7 +4,7 @@
  * the process at once, as the signal's default action does.
  *
  * Why not a signal handler: METIS, which orders every Hessian CHOLMOD
- * analyses (src/solve/newton.c, split.c), installs handlers of its own for
+ * analyses (src/linalg/whole.c, split.c), installs handlers of its own for
  * SIGTERM and SIGABRT while it runs and returns an error when one fires.
  * A SIGTERM that came then was lost (the run went on to its last step and
  * exited 0), and CHOLMOD fell back to another ordering, so the run's

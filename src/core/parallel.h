@@ -41,7 +41,7 @@ enum {
  * brackets use the threads.
  *
  * Two CHOLMOD calls at once, one per thread (src/solve/split.c, the pairs
- * of src/solve/newton.c), go between dc_par_pair_begin and dc_par_pair_end:
+ * of src/linalg/chol.c), go between dc_par_pair_begin and dc_par_pair_end:
  * max-active-levels 1 makes their two-thread region the only active one,
  * so the regions CHOLMOD and OpenBLAS open inside it run on their thread
  * alone (OpenBLAS also runs serially when omp_in_parallel()), whatever

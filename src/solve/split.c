@@ -135,7 +135,7 @@ static void sort_column(int *rows, long *src, long n)
 
 /* Domain i's bordered matrix from H: local index of dof g is loc[g] for
  * the domain's own dofs and nd + loc[g] for the separator's. */
-static int domain_build(struct dc_split *s, int i, const struct dc_hess *H, const int *part,
+static int domain_build(struct dc_split *s, int i, const struct dc_csc *H, const int *part,
                         const int *loc, const int *nd, char *err)
 {
 	struct domain *d = &s->d[i];
@@ -244,10 +244,10 @@ static int domain_build(struct dc_split *s, int i, const struct dc_hess *H, cons
 	return DC_OK;
 }
 
-int dc_split_create(struct dc_split **sp, const struct dc_hess *H, char *err)
+int dc_split_create(struct dc_split **sp, const struct dc_csc *H, char *err)
 {
 	*sp = NULL;
-	const int nf = H->nfree;
+	const int nf = H->ncol / 3;
 	struct dc_split *s = calloc(1, sizeof *s);
 	int *part = malloc((size_t)(nf > 0 ? nf : 1) * sizeof *part);
 	int *loc = malloc((size_t)(H->ncol > 0 ? H->ncol : 1) * sizeof *loc);

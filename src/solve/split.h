@@ -1,6 +1,8 @@
-/* Two-domain Cholesky factorization of the Newton Hessian, for two threads.
+/* Two-domain Cholesky factorization of a symmetric matrix in 3x3 blocks
+ * (csc.h; the Newton Hessian, a block per free particle), for two threads:
+ * a backend of chol.h.
  *
- * The free particles are split by a node separator of the Hessian's block
+ * The blocks are split by a node separator of the matrix's block
  * graph (CHOLMOD's cholmod_bisect, METIS) into two domains that share no
  * term.  With the dofs ordered [domain 1, domain 2, separator],
  *
@@ -29,9 +31,9 @@
 #ifndef DCONE_SPLIT_H
 #define DCONE_SPLIT_H
 
-#include "dcone/hessian.h"
+#include "linalg/csc.h"
 
-/* The CHOLMOD settings of every Newton factorization (ordering, supernode
+/* The CHOLMOD settings of every factorization (ordering, supernode
  * amalgamation, no printing, a quick return when not positive definite);
  * cm is a cholmod_common. */
 struct cholmod_common_struct;
@@ -44,11 +46,11 @@ double dc_cholmod_factor_bytes(const struct cholmod_factor_struct *L, double lnz
 
 struct dc_split;
 
-/* Builds the split of H's pattern (H->colp, H->rowi: upper triangle, 3x3
- * blocks of free particles) and analyses both bordered domains (METIS
+/* Builds the split of H's pattern (H->colp, H->rowi: upper triangle, in 3x3
+ * blocks: ncol / 3 block columns) and analyses both bordered domains (METIS
  * inside each, the separator last).  DC_OK, DC_ENOMEM, or DC_ESOLVER (with
  * err) when CHOLMOD cannot partition or analyse it. */
-int dc_split_create(struct dc_split **sp, const struct dc_hess *H, char *err);
+int dc_split_create(struct dc_split **sp, const struct dc_csc *H, char *err);
 void dc_split_destroy(struct dc_split *s);
 
 /* Factorizes H->val + lam I (the pattern of dc_split_create), the two

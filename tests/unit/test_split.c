@@ -112,6 +112,12 @@ static int teardown(void **state)
 	return 0;
 }
 
+/* H as the factorization takes it (linalg/csc.h). */
+static struct dc_csc csc_of(const struct dc_hess *H)
+{
+	return (struct dc_csc){ H->ncol, H->nnz, H->colp, H->rowi, H->val };
+}
+
 /* Dense A + lam I = L L^T into F.  1: positive definite, 0: not. */
 static int dense_chol(const double *A, double lam, int n, double *F)
 {
@@ -140,7 +146,8 @@ static void test_partition(void **state)
 	struct problem *p = *state;
 	char err[DC_ERRLEN];
 	struct dc_split *s;
-	assert_int_equal(dc_split_create(&s, &p->H, err), DC_OK);
+	const struct dc_csc csc = csc_of(&p->H);
+	assert_int_equal(dc_split_create(&s, &csc, err), DC_OK);
 	struct dc_split_info si;
 	dc_split_info(s, &si);
 	assert_true(si.ndof[0] > 0 && si.ndof[1] > 0 && si.ndof[2] > 0);
@@ -161,7 +168,8 @@ static void test_inertia_and_solves(void **state)
 	const int n = p->H.ncol;
 	char err[DC_ERRLEN];
 	struct dc_split *s;
-	assert_int_equal(dc_split_create(&s, &p->H, err), DC_OK);
+	const struct dc_csc csc = csc_of(&p->H);
+	assert_int_equal(dc_split_create(&s, &csc, err), DC_OK);
 	double *F = malloc((size_t)n * n * sizeof *F);
 	double *b = malloc((size_t)n * sizeof *b), *x = malloc((size_t)n * sizeof *x);
 	double *x2 = malloc((size_t)n * sizeof *x2);
@@ -229,7 +237,8 @@ static void test_small(void **state)
 	build(&p, 3.2, 0.1, 5);
 	char err[DC_ERRLEN] = "";
 	struct dc_split *s = NULL;
-	assert_int_equal(dc_split_create(&s, &p.H, err), DC_OK);
+	const struct dc_csc csc = csc_of(&p.H);
+	assert_int_equal(dc_split_create(&s, &csc, err), DC_OK);
 	const int n = p.H.ncol;
 	double *x = malloc((size_t)n * sizeof *x), *b = malloc((size_t)n * sizeof *b);
 	assert_true(x && b);
@@ -279,7 +288,8 @@ static void test_small(void **state)
 	struct dc_hess H1;
 	assert_int_equal(dc_hess_build(&H1, &p.s, fixed, err), DC_OK);
 	s = NULL;
-	assert_int_equal(dc_split_create(&s, &H1, err), DC_ESOLVER);
+	const struct dc_csc csc1 = csc_of(&H1);
+	assert_int_equal(dc_split_create(&s, &csc1, err), DC_ESOLVER);
 	assert_null(s);
 	print_message("1 free particle: %s\n", err);
 	assert_non_null(strstr(err, "no two-domain split"));
@@ -300,7 +310,7 @@ static void test_newton_threads(void **state)
 {
 	(void)state;
 	struct problem p = { 0 };
-	build(&p, 27.0, 0.2, 1);   /* 2,653 particles, above SPLIT_MIN_FREE */
+	build(&p, 27.0, 0.2, 1);   /* 2,653 particles, above SPLIT_MIN_COLS / 3 */
 	const int n = p.s.n;
 	char err[DC_ERRLEN];
 	struct dc_min_result r[2];
@@ -327,7 +337,7 @@ static void test_newton_threads(void **state)
 	}
 	/* from the random start Newton needs shifts (its Hessian there is
 	 * indefinite, on every rounding path): the split's pairs of shifts
-	 * (factor_shifted) were taken */
+	 * (dc_shift_factor) were taken */
 	assert_true(r[1].n_shifted > 0);
 	double mu, sigma = tu_lambda_min(&p.m, x[0], &mu, NULL);
 	double fres = fmax(r[0].residual, r[1].residual);

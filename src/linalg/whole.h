@@ -1,0 +1,36 @@
+/* One CHOLMOD factorization of the whole matrix (the backend of chol.h
+ * without the two-domain split), with its own cholmod_common so that two
+ * can run at once, one per thread. */
+#ifndef DCONE_LINALG_WHOLE_H
+#define DCONE_LINALG_WHOLE_H
+
+#include <cholmod.h>
+
+#include "linalg/csc.h"
+
+struct dc_whole {
+	cholmod_common cm;
+	cholmod_sparse *A;
+	cholmod_factor *L;
+	cholmod_dense *X, *Y, *E;
+};
+
+/* A's pattern and its symbolic analysis (METIS, else CHOLMOD's default
+ * choice), in h.  DC_OK, DC_ENOMEM or DC_ESOLVER, with err. */
+int dc_whole_init(struct dc_whole *h, const struct dc_csc *A, char *err);
+void dc_whole_free(struct dc_whole *h);
+
+/* Factorizes A->val + lam I on the calling thread (the caller brackets it
+ * with dc_par_serial_begin/end or runs it in a pair's thread).  1: positive
+ * definite, 0: not (h->L->minor is then the first column whose pivot was
+ * not positive), -1: failure. */
+int dc_whole_factor(struct dc_whole *h, const struct dc_csc *A, double lam);
+
+/* b = (A + lam I)^-1 b in place (ncol entries) with the last positive
+ * definite factor, on the calling thread.  0, or -1 on failure. */
+int dc_whole_solve(struct dc_whole *h, double *b);
+
+/* Bytes of the factor's values and indices. */
+double dc_whole_bytes(const struct dc_whole *h);
+
+#endif
