@@ -152,15 +152,15 @@ static int positions(void *ctx, int step, double *x, char *err)
 	return DC_EINVAL;
 }
 
-/* Energies of x (the columns a dump does not have). */
+/* Energies of x (the columns a dump does not have), and the model's forces
+ * at x into f. */
 static void energies(const struct dc_sheet *s, const struct dc_ring *ring, const double *x,
                      double *f, struct dc_step *row)
 {
-	memset(f, 0, 3 * (size_t)s->n * sizeof *f);
-	row->E_stretch = dc_stretch_compute(&s->bonds, x, f);
-	row->E_bend = dc_bend_compute(&s->trip, x, f);
-	row->E_contact = dc_ring_compute(ring, s->n, x, f, &row->n_contact,
-	                                 &row->max_penetration);
+	const struct dc_model m = { .sheet = s, .ring = ring, .fixed = s->clamped, .nthreads = 1 };
+	struct dc_energy e;
+	dc_model_eval(&m, x, f, &e);
+	dc_step_set_energies(row, &e);
 }
 
 /* The force on the clamp, -sum of the z forces of the model on the clamped

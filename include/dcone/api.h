@@ -129,9 +129,15 @@ const int *dc_driver_triangles(struct dc_driver *d, int *count, char *err);
 /* Positions (3n) [mm] of the last step (the flat sheet before the first). */
 const double *dc_driver_positions(const struct dc_driver *d);
 /* f = -dE/dx [N] (3n, every particle, clamped ones too: their sum is the
- * reaction) at the current positions, and energies[4] [mJ] = stretching,
- * bending, ring contact, total (energies may be NULL). */
+ * reaction) at the current positions, and energies[dc_driver_energy_count()
+ * + 1] [mJ] = each energy term's (today stretching, bending, ring contact),
+ * then the total (energies may be NULL). */
 int dc_driver_forces(struct dc_driver *d, double *f, double *energies, char *err);
+/* The number of energy terms, and term k's name ("stretch", "bend",
+ * "contact", ...; NULL out of range): dc_driver_forces's energies, E_NAME
+ * in steps.csv. */
+int dc_driver_energy_count(void);
+const char *dc_driver_energy_name(int k);
 /* The last step's lifted arcs (cones.csv's rows): *count gets their
  * number (at most DC_OBS_CONE_CAP stored), the return 6 doubles each:
  * centre, half_angle, lo, hi [rad], lift [mm], major (1 or 0). */

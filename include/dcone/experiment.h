@@ -109,7 +109,16 @@ struct dc_step {
 	int step;
 	double eps, d;         /* [-], [mm] */
 	double force;          /* reaction on the clamp, dE/dd [N] */
-	double E_stretch, E_bend, E_contact;  /* [mJ] */
+	/* each term's energy [mJ], by DC_TERMS slot (dcone/terms.h):
+	 * E[DC_TERM_bend] is E_bend, steps.csv's column */
+	union {
+		double E[DC_NTERMS];
+		struct {
+#define DC_STEP_ENERGY_(name, title) double E_##name;
+			DC_TERMS(DC_STEP_ENERGY_)
+#undef DC_STEP_ENERGY_
+		};
+	};
 	int n_contact;
 	double max_penetration;  /* [mm] */
 	double residual;       /* largest free-particle force [N] */
@@ -144,6 +153,10 @@ struct dc_step {
 	double t_bisect_wall;  /* [s] */
 	struct dc_newton_times t;  /* Newton: the step's time by phase */
 };
+
+/* Sets st's energy columns (each term's energy, n_contact,
+ * max_penetration) from e. */
+void dc_step_set_energies(struct dc_step *st, const struct dc_energy *e);
 
 void dc_params_defaults(struct dc_params *p);
 

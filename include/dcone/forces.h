@@ -20,8 +20,10 @@ double dc_stretch_range(const struct dc_bonds *b, int lo, int hi,
                         const double *restrict x, double *restrict f);
 /* One bond, d = x_i - x_j: returns k (|d| - q0)^2, sets g = dE/dx_i. */
 double dc_stretch_single(double k, double q0, const double d[3], double g[3]);
+/* The *_hessian kernels run their parallel loops on nthreads threads
+ * (<= 0: OpenMP's default). */
 void dc_stretch_hessian(const struct dc_bonds *b, const double *x,
-                        struct dc_hess *H);
+                        struct dc_hess *H, int nthreads);
 /* Adds each particle's stretching energy (half of each bond to each end)
  * into e[n] (never zeroes it). */
 void dc_stretch_per_particle(const struct dc_bonds *b, const double *x, double *e);
@@ -37,7 +39,7 @@ double dc_bend_range(const struct dc_triplets *t, int lo, int hi,
 double dc_bend_single(double kb, const double a[3], const double b[3],
                       double ga[3], double gb[3]);
 void dc_bend_hessian(const struct dc_triplets *t, const double *x,
-                     struct dc_hess *H);
+                     struct dc_hess *H, int nthreads);
 /* Adds each particle's bending energy (the whole triplet to its middle
  * particle) into e[n] (never zeroes it). */
 void dc_bend_per_particle(const struct dc_triplets *t, const double *x, double *e);
@@ -73,7 +75,7 @@ double dc_ring_range(const struct dc_ring *r, int lo, int hi, const double *rest
 /* One particle: returns its contact energy, adds -dE/dp into fp. */
 double dc_ring_single(const struct dc_ring *r, const double p[3], double fp[3]);
 void dc_ring_hessian(const struct dc_ring *r, int n, const double *x,
-                     struct dc_hess *H);
+                     struct dc_hess *H, int nthreads);
 
 /* Keeping particles on the lip while they slide over it.  A particle in
  * contact carries a penetration of order 1e-4 mm on the default experiment

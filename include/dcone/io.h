@@ -527,8 +527,10 @@ enum dc_plot_format dc_plot_format_of(const char *path);
 
 struct dc_plot_series {
 	int n;
-	const double *eps, *force, *E_stretch, *E_bend, *E_contact;   /* n each; may hold NAN;
-	                                                                 E_contact may be NULL */
+	const double *eps, *force;                        /* n each; may hold NAN */
+	int nterm;                                        /* energy curves (at most DC_NTERMS) */
+	const double *E[DC_NTERMS];                       /* n each, or NULL: no curve */
+	const char *E_legend[DC_NTERMS];                  /* each curve's legend */
 	int nev;
 	const double *ev_eps, *ev_force;                  /* nev: the events (eps, force after) */
 	const int *ev_n_before, *ev_n_after;              /* nev: cones before and after, or NULL */

@@ -1,6 +1,9 @@
-/* The model a minimizer sees: the sheet's energy terms, an optional ring,
- * an optional external force, and the set of constrained particles.
- *   E(x) = E_stretch + E_bend + E_contact - f_ext . x
+/* The model a minimizer sees: the energy terms of DC_TERMS (dcone/terms.h)
+ * bound to a set-up (the sheet and an optional ring: a term the set-up does
+ * not have is left out), an optional external force, and the set of
+ * constrained particles.
+ *   E(x) = sum over the terms of E_term - f_ext . x
+ * (today E_stretch + E_bend + E_contact).
  */
 #ifndef DCONE_MODEL_H
 #define DCONE_MODEL_H
@@ -8,15 +11,24 @@
 #include "dcone/forces.h"
 #include "dcone/hessian.h"
 #include "dcone/sheet.h"
+#include "dcone/terms.h"
 
 struct dc_energy {
-	double stretch;   /* [mJ] */
-	double bend;      /* [mJ] */
-	double contact;   /* [mJ] */
+	/* each term's energy [mJ], by DC_TERMS slot (0 for a term the model
+	 * does not have): term[DC_TERM_bend] is bend */
+	union {
+		double term[DC_NTERMS];
+		struct {
+#define DC_ENERGY_FIELD_(name, title) double name;
+			DC_TERMS(DC_ENERGY_FIELD_)
+#undef DC_ENERGY_FIELD_
+		};
+	};
 	double external;  /* -f_ext . x [mJ] */
 	double total;
-	int n_contact;
-	double max_pen;   /* largest ring penetration [mm] */
+	/* from the term that has contact statistics (the ring's contact): */
+	int n_contact;    /* particles in contact */
+	double max_pen;   /* largest penetration [mm] */
 };
 
 struct dc_model {
@@ -47,6 +59,20 @@ int dc_model_eval_threads(const struct dc_model *m);
  * for energy only. */
 int dc_model_eval(const struct dc_model *m, const double *x, double *f,
                   struct dc_energy *e);
+
+/* The threads m's parallel regions use (m->nthreads, or OpenMP's default
+ * for 0; 1 without OpenMP). */
+int dc_model_threads(const struct dc_model *m);
+
+/* Trial points: xt = x + alpha p on the free particles of H (p by free
+ * index) has been set; each term's projection (the ring's lip) then moves
+ * the particles it holds (ftol: the solver's force tolerance [N]). */
+void dc_model_trial(const struct dc_model *m, const struct dc_hess *H, const double *x,
+                    const double *p, double alpha, double ftol, double *xt);
+/* A predictor xt from the equilibrium x: each term puts back the free
+ * particles it holds in x (the ring: their penetration).  Returns the
+ * number of particles moved. */
+int dc_model_follow(const struct dc_model *m, const double *x, double *xt);
 
 /* Assembles the Hessian over the free dofs of H (built for m->fixed). */
 int dc_model_hessian(const struct dc_model *m, const double *x, struct dc_hess *H);

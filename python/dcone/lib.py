@@ -70,6 +70,8 @@ _PROTOS = {
     "dc_driver_triangles": (ctypes.POINTER(_I), [_P, ctypes.POINTER(_I), _S]),
     "dc_driver_positions": (ctypes.POINTER(_D), [_P]),
     "dc_driver_forces": (_I, [_P, ctypes.POINTER(_D), ctypes.POINTER(_D), _S]),
+    "dc_driver_energy_count": (_I, []),
+    "dc_driver_energy_name": (_S, [_I]),
     "dc_driver_cones": (ctypes.POINTER(_D), [_P, ctypes.POINTER(_I)]),
 }
 
@@ -286,16 +288,20 @@ class Experiment:
         """(n, 3) forces -dE/dx [N] at the current positions, every particle
         (the clamped ones' sum is the reaction on the clamp); sets
         ``energies``."""
+        lib = library()
         f = np.zeros(3 * self.n)
-        e = (_D * 4)()
-        _call(library().dc_driver_forces, self._h,
+        nt = lib.dc_driver_energy_count()
+        e = (_D * (nt + 1))()
+        _call(lib.dc_driver_forces, self._h,
               f.ctypes.data_as(ctypes.POINTER(_D)), e)
-        self._energies = dict(zip(("stretch", "bend", "contact", "total"), e))
+        names = [lib.dc_driver_energy_name(k).decode() for k in range(nt)]
+        self._energies = dict(zip(names + ["total"], e))
         return f.reshape(self.n, 3)
 
     @property
     def energies(self):
-        """{'stretch', 'bend', 'contact', 'total'} [mJ] at the current positions."""
+        """{'stretch', 'bend', 'contact', 'total'} [mJ] at the current positions
+        (each energy term of the library by name, and the total)."""
         self.forces()
         return self._energies
 

@@ -412,12 +412,25 @@ int dc_driver_forces(struct dc_driver *d, double *f, double *energies, char *err
 		return rc;
 	}
 	if (energies) {
-		energies[0] = e.stretch;
-		energies[1] = e.bend;
-		energies[2] = e.contact;
-		energies[3] = e.total;
+		memcpy(energies, e.term, sizeof e.term);
+		energies[DC_NTERMS] = e.total;
 	}
 	return DC_OK;
+}
+
+int dc_driver_energy_count(void)
+{
+	return DC_NTERMS;
+}
+
+const char *dc_driver_energy_name(int k)
+{
+	static const char *const name[DC_NTERMS] = {
+#define TERM_NAME(nm, title) #nm,
+		DC_TERMS(TERM_NAME)
+#undef TERM_NAME
+	};
+	return k >= 0 && k < DC_NTERMS ? name[k] : NULL;
 }
 
 const double *dc_driver_cones(const struct dc_driver *d, int *count)

@@ -1,41 +1,47 @@
-/* The model: sum of the energy terms, forces, Hessian, residual. */
+/* The model: the energy terms of the registry (terms/term.h) bound to the
+ * set-up, walked for energy, forces, Hessian and the projection of trial
+ * points; the residual.  No thread count is set for the process: each
+ * parallel region is given the model's (num_threads). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "core/parallel.h"
-#include "dcone/model.h"
 #include "dcone/dcone.h"
+#include "dcone/model.h"
+#include "terms/term.h"
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
-static void set_threads(const struct dc_model *m)
+int dc_model_threads(const struct dc_model *m)
 {
-#ifdef _OPENMP
-	if (m->nthreads > 0)
-		omp_set_num_threads(m->nthreads);
-#else
-	(void)m;
-#endif
+	return dc_par_threads(m->nthreads);
 }
 
-#ifdef _OPENMP
-/* The threads m asks for (0: OpenMP's default). */
-static int asked_threads(const struct dc_model *m)
+/* The model's terms: the registered ones bound to its sheet and ring. */
+static int bound_terms(const struct dc_model *m, struct dc_term *t)
 {
-	return m->nthreads > 0 ? m->nthreads : omp_get_max_threads();
+	const struct dc_term_src src = { m->sheet, m->ring };
+	return dc_terms_bind(&src, t);
 }
-#endif
+
+/* Adds a term's contact statistics c into e. */
+static void add_contact(struct dc_energy *e, const struct dc_term_contact *c)
+{
+	e->n_contact += c->n_contact;
+	if (c->max_pen > e->max_pen)
+		e->max_pen = c->max_pen;
+}
 
 int dc_model_threads_init(struct dc_model *m, char *err)
 {
 	m->fbuf = NULL;
 	m->nbuf = 0;
 #ifdef _OPENMP
-	int T = asked_threads(m);
+	int T = dc_model_threads(m);
 	if (T > DC_MAX_THREADS)
 		T = DC_MAX_THREADS;
 	if (T < 2)
@@ -67,7 +73,7 @@ int dc_model_eval_threads(const struct dc_model *m)
 {
 #ifdef _OPENMP
 	const struct dc_sheet *s = m->sheet;
-	int T = asked_threads(m);
+	int T = dc_model_threads(m);
 	if (T > m->nbuf + 1)
 		T = m->nbuf + 1;
 	if (s->bonds.n + s->trip.n < DC_PAR_MIN_EVAL)
@@ -85,20 +91,18 @@ static inline int share(int n, int id, int nt)
 	return (int)((long long)n * id / nt);
 }
 
-/* Forces on T threads: thread id takes the id-th share of the bonds, of the
- * triplets and of the particles (for the ring) into its own array (the
- * first into f), then each thread sums the arrays over its share of f.
- * Energies are summed per thread and then in thread order, so the result
- * depends on T only. */
-static void eval_threaded(const struct dc_model *m, int T, const double *x, double *f,
-                          struct dc_energy *e)
+/* Forces on T threads: thread id takes the id-th share of each term's
+ * items into its own array (the first into f), then each thread sums the
+ * arrays over its share of f.  Energies are summed per thread and then in
+ * thread order, so the result depends on T only. */
+static void eval_threaded(const struct dc_model *m, const struct dc_term *t, int nt_terms,
+                          int T, const double *x, double *f, struct dc_energy *e)
 {
 #ifdef _OPENMP
-	const struct dc_sheet *s = m->sheet;
-	const int n = s->n;
+	const int n = m->sheet->n;
 	const size_t n3 = 3 * (size_t)n;
-	double part[DC_MAX_THREADS][4] = { { 0 } };
-	int ncpart[DC_MAX_THREADS] = { 0 };
+	double part[DC_MAX_THREADS][DC_NTERMS] = { { 0 } };
+	struct dc_term_contact cpart[DC_MAX_THREADS][DC_NTERMS] = { { { 0, 0.0 } } };
 	int used = 1;
 #pragma omp parallel num_threads(T)
 	{
@@ -107,13 +111,11 @@ static void eval_threaded(const struct dc_model *m, int T, const double *x, doub
 		if (id == 0)
 			used = nt;
 		memset(ft, 0, n3 * sizeof *ft);
-		part[id][0] = dc_stretch_range(&s->bonds, share(s->bonds.n, id, nt),
-		                               share(s->bonds.n, id + 1, nt), x, ft);
-		part[id][1] = dc_bend_range(&s->trip, share(s->trip.n, id, nt),
-		                            share(s->trip.n, id + 1, nt), x, ft);
-		if (m->ring)
-			part[id][2] = dc_ring_range(m->ring, share(n, id, nt), share(n, id + 1, nt),
-			                            x, ft, &ncpart[id], &part[id][3]);
+		for (int k = 0; k < nt_terms; k++) {
+			const int c = t[k].ops->count(t[k].data, n);
+			part[id][k] = t[k].ops->range(t[k].data, share(c, id, nt), share(c, id + 1, nt),
+			                              x, ft, &cpart[id][k]);
+		}
 #pragma omp barrier
 		const int lo = share((int)n3, id, nt), hi = share((int)n3, id + 1, nt);
 		for (int b = 1; b < nt; b++) {
@@ -122,16 +124,16 @@ static void eval_threaded(const struct dc_model *m, int T, const double *x, doub
 				f[k] += fb[k];
 		}
 	}
-	for (int id = 0; id < used; id++) {
-		e->stretch += part[id][0];
-		e->bend += part[id][1];
-		e->contact += part[id][2];
-		e->n_contact += ncpart[id];
-		if (part[id][3] > e->max_pen)
-			e->max_pen = part[id][3];
-	}
+	for (int id = 0; id < used; id++)
+		for (int k = 0; k < nt_terms; k++) {
+			e->term[t[k].slot] += part[id][k];
+			if (t[k].ops->has_contact)
+				add_contact(e, &cpart[id][k]);
+		}
 #else
 	(void)m;
+	(void)t;
+	(void)nt_terms;
 	(void)T;
 	(void)x;
 	(void)f;
@@ -142,44 +144,26 @@ static void eval_threaded(const struct dc_model *m, int T, const double *x, doub
 int dc_model_eval(const struct dc_model *m, const double *x, double *f,
                   struct dc_energy *e)
 {
-	const struct dc_sheet *s = m->sheet;
-	const int n = s->n;
-	set_threads(m);
+	const int n = m->sheet->n;
+	struct dc_term t[DC_NTERMS];
+	const int nt = bound_terms(m, t);
 	memset(e, 0, sizeof *e);
 	const int T = f ? dc_model_eval_threads(m) : 1;
 	if (T > 1) {
-		eval_threaded(m, T, x, f, e);
-	} else if (f) {
-		memset(f, 0, 3 * (size_t)n * sizeof *f);
-		e->stretch = dc_stretch_compute(&s->bonds, x, f);
-		e->bend = dc_bend_compute(&s->trip, x, f);
-		if (m->ring)
-			e->contact = dc_ring_compute(m->ring, n, x, f, &e->n_contact, &e->max_pen);
+		eval_threaded(m, t, nt, T, x, f, e);
 	} else {
-		/* energy only: forces into a discarded accumulator would need
-		 * memory; evaluate the single-element functions instead */
-		double E = 0.0;
-		for (int t = 0; t < s->bonds.n; t++) {
-			const int i = s->bonds.ij[2 * t], j = s->bonds.ij[2 * t + 1];
-			double d[3] = { x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1],
-			                x[3 * i + 2] - x[3 * j + 2] }, g[3];
-			E += dc_stretch_single(s->bonds.k, s->bonds.q0, d, g);
+		if (f)
+			memset(f, 0, 3 * (size_t)n * sizeof *f);
+		for (int k = 0; k < nt; k++) {
+			struct dc_term_contact c = { 0, 0.0 };
+			/* energy only: forces into a discarded accumulator would
+			 * need memory; the term evaluates its energy alone */
+			e->term[t[k].slot] = f ? t[k].ops->range(t[k].data, 0, t[k].ops->count(t[k].data, n),
+			                                         x, f, &c)
+			                       : t[k].ops->energy(t[k].data, n, x, &c);
+			if (t[k].ops->has_contact)
+				add_contact(e, &c);
 		}
-		e->stretch = E;
-		E = 0.0;
-		for (int t = 0; t < s->trip.n; t++) {
-			const int *q = s->trip.ijk + 3 * t;
-			double a[3], b[3], ga[3], gb[3];
-			for (int c = 0; c < 3; c++) {
-				a[c] = x[3 * q[0] + c] - x[3 * q[1] + c];
-				b[c] = x[3 * q[2] + c] - x[3 * q[1] + c];
-			}
-			E += dc_bend_single(s->trip.k, a, b, ga, gb);
-		}
-		e->bend = E;
-		if (m->ring)
-			e->contact = dc_ring_compute(m->ring, n, x, NULL, &e->n_contact,
-			                             &e->max_pen);
 	}
 	if (m->f_ext) {
 		double W = 0.0;
@@ -190,19 +174,43 @@ int dc_model_eval(const struct dc_model *m, const double *x, double *f,
 		}
 		e->external = -W;
 	}
-	e->total = e->stretch + e->bend + e->contact + e->external;
+	double E = e->term[0];
+	for (int k = 1; k < DC_NTERMS; k++)
+		E += e->term[k];
+	e->total = E + e->external;
 	return isfinite(e->total) ? DC_OK : DC_ENAN;
 }
 
 int dc_model_hessian(const struct dc_model *m, const double *x, struct dc_hess *H)
 {
-	set_threads(m);
+	struct dc_term t[DC_NTERMS];
+	const int nt = bound_terms(m, t);
+	const int T = dc_model_threads(m);
 	dc_hess_zero(H);
-	dc_stretch_hessian(&m->sheet->bonds, x, H);
-	dc_bend_hessian(&m->sheet->trip, x, H);
-	if (m->ring)
-		dc_ring_hessian(m->ring, m->sheet->n, x, H);
+	for (int k = 0; k < nt; k++)
+		t[k].ops->hessian(t[k].data, m->sheet->n, x, H, T);
 	return DC_OK;
+}
+
+void dc_model_trial(const struct dc_model *m, const struct dc_hess *H, const double *x,
+                    const double *p, double alpha, double ftol, double *xt)
+{
+	struct dc_term t[DC_NTERMS];
+	const int nt = bound_terms(m, t);
+	for (int k = 0; k < nt; k++)
+		if (t[k].ops->trial)
+			t[k].ops->trial(t[k].data, H->nfree, H->part, x, p, alpha, ftol, xt);
+}
+
+int dc_model_follow(const struct dc_model *m, const double *x, double *xt)
+{
+	struct dc_term t[DC_NTERMS];
+	const int nt = bound_terms(m, t);
+	int moved = 0;
+	for (int k = 0; k < nt; k++)
+		if (t[k].ops->follow)
+			moved += t[k].ops->follow(t[k].data, m->sheet->n, m->fixed, x, xt);
+	return moved;
 }
 
 double dc_model_max_distance(const struct dc_model *m, const double *a, const double *b)

@@ -57,6 +57,12 @@ enum {
 
 #ifdef _OPENMP
 #include <omp.h>
+/* The threads of a parallel region asked for nthreads (<= 0: OpenMP's
+ * default), for its num_threads clause. */
+static inline int dc_par_threads(int nthreads)
+{
+	return nthreads > 0 ? nthreads : omp_get_max_threads();
+}
 struct dc_par_saved {
 	int levels, threads;
 };
@@ -83,6 +89,11 @@ static inline void dc_par_pair_end(struct dc_par_saved old)
 	omp_set_max_active_levels(old.levels);
 }
 #else
+static inline int dc_par_threads(int nthreads)
+{
+	(void)nthreads;
+	return 1;
+}
 struct dc_par_saved {
 	int unused;
 };

@@ -5,6 +5,7 @@
 
 #include "core/parallel.h"
 #include "dcone/forces.h"
+#include "terms/term.h"
 
 static inline double dot3(const double *a, const double *b)
 {
@@ -101,11 +102,14 @@ double dc_bend_compute(const struct dc_triplets *t, const double *restrict x,
  * With x_i -> a, x_k -> b, x_j -> -(a + b) the blocks over (i, j, k) are
  *   ii = Haa, kk = Hbb, ik = Hab, ij = -(Haa + Hab), jk = -(Hab + Hbb),
  *   jj = Haa + Hab + Hba + Hbb. */
-void dc_bend_hessian(const struct dc_triplets *t, const double *x, struct dc_hess *H)
+void dc_bend_hessian(const struct dc_triplets *t, const double *x, struct dc_hess *H,
+                     int nthreads)
 {
+	const int T = dc_par_threads(nthreads);
+	(void)T;
 	for (int c = 0; c < t->ncolor; c++) {
 		const int lo = t->color_start[c], hi = t->color_start[c + 1];
-#pragma omp parallel for schedule(static) if (hi - lo >= DC_PAR_MIN)
+#pragma omp parallel for schedule(static) num_threads(T) if (hi - lo >= DC_PAR_MIN)
 		for (int q = lo; q < hi; q++) {
 			const int i = t->ijk[3 * q], j = t->ijk[3 * q + 1], k = t->ijk[3 * q + 2];
 			const int *slot = H->trip_slot + 6 * q;
@@ -162,3 +166,84 @@ void dc_bend_per_particle(const struct dc_triplets *t, const double *x, double *
 		e[j] += dc_bend_single(t->k, a, b, ga, gb);
 	}
 }
+
+/* ---- the term (terms/term.h) -------------------------------------------- */
+
+static const void *bend_bind(const struct dc_term_src *src)
+{
+	return &src->sheet->trip;
+}
+
+static int bend_count(const void *data, int n)
+{
+	(void)n;
+	return ((const struct dc_triplets *)data)->n;
+}
+
+static double bend_range(const void *data, int lo, int hi, const double *restrict x,
+                         double *restrict f, struct dc_term_contact *c)
+{
+	(void)c;
+	return dc_bend_range(data, lo, hi, x, f);
+}
+
+/* Energy only, triplet by triplet. */
+static double bend_energy(const void *data, int n, const double *x,
+                          struct dc_term_contact *c)
+{
+	const struct dc_triplets *t = data;
+	double E = 0.0;
+	(void)n;
+	(void)c;
+	for (int u = 0; u < t->n; u++) {
+		const int *q = t->ijk + 3 * u;
+		double a[3], b[3], ga[3], gb[3];
+		for (int m = 0; m < 3; m++) {
+			a[m] = x[3 * q[0] + m] - x[3 * q[1] + m];
+			b[m] = x[3 * q[2] + m] - x[3 * q[1] + m];
+		}
+		E += dc_bend_single(t->k, a, b, ga, gb);
+	}
+	return E;
+}
+
+static void bend_hessian(const void *data, int n, const double *x, struct dc_hess *H,
+                         int nthreads)
+{
+	(void)n;
+	dc_bend_hessian(data, x, H, nthreads);
+}
+
+static void bend_per_particle(const void *data, int n, const double *x, double *e)
+{
+	(void)n;
+	dc_bend_per_particle(data, x, e);
+}
+
+/* angle_style cosine: E = K_angle (1 + cos theta), one angle per triplet. */
+static void bend_lammps(const void *data, enum dc_term_lammps_part part, FILE *f)
+{
+	const struct dc_triplets *t = data;
+	if (part == DC_TERM_LAMMPS_VARS)
+		dc_term_lammps_var(f, "K_angle", t->k,
+		                   "angle_coeff [mJ] = bend_factor E h^3/(8 sqrt 3)");
+	else if (part == DC_TERM_LAMMPS_STYLE)
+		fprintf(f, "angle_style     cosine\nangle_coeff     1 ${K_angle}\n");
+}
+
+static const char *const bend_keys[] = { "bend_factor", "E", "h", NULL };
+
+const struct dc_term_ops dc_term_bend = {
+	.name = "bend",
+	.legend = "bending",
+	.log_name = "E_b",
+	.keys = bend_keys,
+	.bind = bend_bind,
+	.count = bend_count,
+	.range = bend_range,
+	.energy = bend_energy,
+	.hessian = bend_hessian,
+	.per_particle = bend_per_particle,
+	.snap_energy = "e_bend",
+	.lammps = bend_lammps,
+};

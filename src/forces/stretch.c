@@ -4,6 +4,7 @@
 
 #include "core/parallel.h"
 #include "dcone/forces.h"
+#include "terms/term.h"
 
 double dc_stretch_single(double k, double q0, const double d[3], double g[3])
 {
@@ -66,11 +67,14 @@ double dc_stretch_compute(const struct dc_bonds *b, const double *restrict x,
 	return dc_stretch_range(b, 0, b->n, x, f);
 }
 
-void dc_stretch_hessian(const struct dc_bonds *b, const double *x, struct dc_hess *H)
+void dc_stretch_hessian(const struct dc_bonds *b, const double *x, struct dc_hess *H,
+                        int nthreads)
 {
+	const int T = dc_par_threads(nthreads);
+	(void)T;
 	for (int c = 0; c < b->ncolor; c++) {
 		const int lo = b->color_start[c], hi = b->color_start[c + 1];
-#pragma omp parallel for schedule(static) if (hi - lo >= DC_PAR_MIN)
+#pragma omp parallel for schedule(static) num_threads(T) if (hi - lo >= DC_PAR_MIN)
 		for (int t = lo; t < hi; t++) {
 			const int i = b->ij[2 * t], j = b->ij[2 * t + 1];
 			const int *slot = H->bond_slot + 3 * t;
@@ -106,3 +110,83 @@ void dc_stretch_per_particle(const struct dc_bonds *b, const double *x, double *
 		e[j] += 0.5 * E;
 	}
 }
+
+/* ---- the term (terms/term.h) -------------------------------------------- */
+
+static const void *stretch_bind(const struct dc_term_src *src)
+{
+	return &src->sheet->bonds;
+}
+
+static int stretch_count(const void *data, int n)
+{
+	(void)n;
+	return ((const struct dc_bonds *)data)->n;
+}
+
+static double stretch_range(const void *data, int lo, int hi, const double *restrict x,
+                            double *restrict f, struct dc_term_contact *c)
+{
+	(void)c;
+	return dc_stretch_range(data, lo, hi, x, f);
+}
+
+/* Energy only, bond by bond (no force array to accumulate into). */
+static double stretch_energy(const void *data, int n, const double *x,
+                             struct dc_term_contact *c)
+{
+	const struct dc_bonds *b = data;
+	double E = 0.0;
+	(void)n;
+	(void)c;
+	for (int t = 0; t < b->n; t++) {
+		const int i = b->ij[2 * t], j = b->ij[2 * t + 1];
+		double d[3] = { x[3 * i] - x[3 * j], x[3 * i + 1] - x[3 * j + 1],
+		                x[3 * i + 2] - x[3 * j + 2] }, g[3];
+		E += dc_stretch_single(b->k, b->q0, d, g);
+	}
+	return E;
+}
+
+static void stretch_hessian(const void *data, int n, const double *x, struct dc_hess *H,
+                            int nthreads)
+{
+	(void)n;
+	dc_stretch_hessian(data, x, H, nthreads);
+}
+
+static void stretch_per_particle(const void *data, int n, const double *x, double *e)
+{
+	(void)n;
+	dc_stretch_per_particle(data, x, e);
+}
+
+/* bond_style harmonic has no 1/2, nor has Eq. 1: K_bond = k. */
+static void stretch_lammps(const void *data, enum dc_term_lammps_part part, FILE *f)
+{
+	const struct dc_bonds *b = data;
+	if (part == DC_TERM_LAMMPS_VARS) {
+		dc_term_lammps_var(f, "K_bond", b->k,
+		                   "bond_coeff [N/mm] = stretch_factor (sqrt 3/4) E h");
+		dc_term_lammps_var(f, "r0", b->q0, "bond rest length = q0 [mm]");
+	} else if (part == DC_TERM_LAMMPS_STYLE) {
+		fprintf(f, "bond_style      harmonic\nbond_coeff      1 ${K_bond} ${r0}\n");
+	}
+}
+
+static const char *const stretch_keys[] = { "stretch_factor", "E", "h", "q0", NULL };
+
+const struct dc_term_ops dc_term_stretch = {
+	.name = "stretch",
+	.legend = "stretching",
+	.log_name = "E_s",
+	.keys = stretch_keys,
+	.bind = stretch_bind,
+	.count = stretch_count,
+	.range = stretch_range,
+	.energy = stretch_energy,
+	.hessian = stretch_hessian,
+	.per_particle = stretch_per_particle,
+	.snap_energy = "e_stretch",
+	.lammps = stretch_lammps,
+};

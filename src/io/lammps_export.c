@@ -11,6 +11,7 @@
 #include "dcone/io.h"
 #include "dcone/lammps.h"
 #include "dcone/params.h"
+#include "terms/term.h"
 
 const char dc_lammps_data_file[] = "data.dcone";
 const char dc_lammps_deck_file[] = "in.dcone";
@@ -180,9 +181,7 @@ struct deck_ctx {
 /* "variable NAME index VALUE   # comment" with aligned columns. */
 static void var_d(FILE *f, const char *name, double v, const char *comment)
 {
-	char val[40];
-	snprintf(val, sizeof val, "%.17g", v);
-	fprintf(f, "variable %-13s index %-24s # %s\n", name, val, comment);
+	dc_term_lammps_var(f, name, v, comment);
 }
 
 static void var_l(FILE *f, const char *name, long v, const char *comment)
@@ -255,7 +254,7 @@ static const char *const deck_usage[] = {
 	NULL
 };
 
-static const char *const deck_setup[] = {
+static const char *const deck_system[] = {
 	"",
 	"# ---- system ----------------------------------------------------------------",
 	"units           lj",
@@ -266,69 +265,21 @@ static const char *const deck_setup[] = {
 	"mass            * ${mass}",
 	"group           free type 1",
 	"group           clamp type 2",
-	"bond_style      harmonic",
-	"bond_coeff      1 ${K_bond} ${r0}",
-	"angle_style     cosine",
-	"angle_coeff     1 ${K_angle}",
+	NULL
+};
+
+/* after the terms' styles (DC_TERM_LAMMPS_STYLE) */
+static const char *const deck_system_end[] = {
 	"comm_modify     cutoff ${comm_cutoff}",
 	"neighbor        ${skin} bin",
 	"neigh_modify    delay 0 every 1 check yes",
 	"atom_modify     sort 1000 ${r0}",
 	"timestep        ${dt}",
-	"",
-	"# ---- ring contact: dcone's torus -------------------------------------------",
-	"# s = in-plane radius, (u, w) = offset from the centre-line in the (s, z)",
-	"# plane, dist = |(u, w)|, delta = reach - dist > 0 the penetration; the",
-	"# force is phi'(delta) (u/dist e_s + w/dist e_z).  The string variables are",
-	"# macros, expanded into the atom-style formulas (an atom-style variable that",
-	"# refers to another one re-evaluates it over all atoms, which is slow).",
-	"# LAMMPS 2021 formulas have no two-argument max: (a < b) is 1 or 0; the",
-	"# + 1e-300 only guards 0/0.  Only atoms of the dynamic group ringzone (the",
-	"# annulus |s - R_t| < reach, |z - z_t| < reach, which holds the torus's",
-	"# reach) are evaluated.",
-	"variable ring_s    string sqrt(x*x+y*y)",
-	"variable ring_u    string (${ring_s}-${R_t})",
-	"variable ring_w    string (z-${z_t})",
-	"variable ring_dist string sqrt(${ring_u}*${ring_u}+${ring_w}*${ring_w})",
-	"variable ring_del  string ((${reach}-${ring_dist})*(${ring_dist}<${reach}))",
 	NULL
 };
 
-static const char *const ring_hertz[] = {
-	"# Hertz: E = (2/5) k delta^(5/2), phi' = k delta^(3/2)",
-	"variable ring_fn   string (${k_contact}*${ring_del}^1.5/(${ring_dist}+1e-300))",
-	"variable ring_e    atom 0.4*${k_contact}*${ring_del}^2.5",
-	NULL
-};
-
-static const char *const ring_hooke[] = {
-	"# Hooke: E = (k/2) delta^2, phi' = k delta",
-	"variable ring_fn   string (${k_contact}*${ring_del}/(${ring_dist}+1e-300))",
-	"variable ring_e    atom 0.5*${k_contact}*${ring_del}*${ring_del}",
-	NULL
-};
-
-static const char *const ring_hooke_ramp[] = {
-	"# Hooke with a ramp w: E = k delta^3/(6w), phi' = k delta^2/(2w) for delta < w,",
-	"# then E = (k/2)(delta - w/2)^2 + k w^2/24, phi' = k (delta - w/2)",
-	"variable ring_phi1 string ((${ring_del}<${ramp})*${ring_del}*${ring_del}/(2*${ramp})+(${ring_del}>=${ramp})*(${ring_del}-0.5*${ramp}))",
-	"variable ring_fn   string (${k_contact}*${ring_phi1}/(${ring_dist}+1e-300))",
-	"variable ring_e    atom ${k_contact}*((${ring_del}<${ramp})*${ring_del}^3/(6*${ramp})+(${ring_del}>=${ramp})*(0.5*(${ring_del}-0.5*${ramp})^2+${ramp}*${ramp}/24))",
-	NULL
-};
-
+/* after the terms' fixes (DC_TERM_LAMMPS_FIX) */
 static const char *const deck_common[] = {
-	"variable ring_fx   atom ${ring_fn}*${ring_u}*x/(${ring_s}+1e-300)",
-	"variable ring_fy   atom ${ring_fn}*${ring_u}*y/(${ring_s}+1e-300)",
-	"variable ring_fz   atom ${ring_fn}*${ring_w}",
-	"variable ring_on   atom ${ring_dist}<${reach}",
-	"region          ring_out cylinder z 0.0 0.0 $(v_R_t+v_reach) INF INF units box",
-	"region          ring_in cylinder z 0.0 0.0 $(v_R_t-v_reach) INF INF side out units box",
-	"region          ring_slab block INF INF INF INF $(v_z_t-v_reach) $(v_z_t+v_reach) units box",
-	"region          ring_zone intersect 3 ring_out ring_in ring_slab",
-	"group           ringzone dynamic all region ring_zone every 1",
-	"fix             ring ringzone addforce v_ring_fx v_ring_fy v_ring_fz energy v_ring_e",
-	"fix_modify      ring energy yes",
 	"",
 	"# ---- measurements ----------------------------------------------------------",
 	"# the forces before any constraint (fix hold of the fire protocol zeroes the",
@@ -402,14 +353,23 @@ static const char *const deck_common[] = {
 	NULL
 };
 
+/* Each term's lines of one part of the deck (terms/term.h). */
+static void terms_part(const struct deck_ctx *c, enum dc_term_lammps_part part, FILE *f)
+{
+	const struct dc_term_src src = { c->s, c->ring };
+	struct dc_term t[DC_NTERMS];
+	const int nt = dc_terms_bind(&src, t);
+	for (int k = 0; k < nt; k++)
+		if (t[k].ops->lammps)
+			t[k].ops->lammps(t[k].data, part, f);
+}
+
 static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 {
 	const struct deck_ctx *c = ctx;
 	const struct dc_params *p = c->p;
 	const struct dc_sheet *s = c->s;
-	const struct dc_ring *r = c->ring;
 	const struct dc_lammps_derived *dv = c->dv;
-	const char *law = r->law == DC_CONTACT_HERTZ ? "hertz" : "hooke";
 	(void)path;
 	(void)err;
 
@@ -436,17 +396,7 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 	var_s(f, "protocol", dc_lammps_protocol_names[c->o->protocol], "damped or fire");
 	var_s(f, "data_file", c->o->data_name, "the sheet");
 	fprintf(f, "# model\n");
-	var_d(f, "K_bond", dv->K_bond, "bond_coeff [N/mm] = stretch_factor (sqrt 3/4) E h");
-	var_d(f, "r0", dv->r0, "bond rest length = q0 [mm]");
-	var_d(f, "K_angle", dv->K_angle, "angle_coeff [mJ] = bend_factor E h^3/(8 sqrt 3)");
-	fprintf(f, "# ring (contact_law = %s)\n", law);
-	var_d(f, "R_t", r->R_t, "torus centre-line radius = R_r + reach [mm]");
-	var_d(f, "z_t", r->z_t, "its height = reach [mm]");
-	var_d(f, "reach", r->reach, "ring_lip + contact_radius [mm]");
-	var_d(f, "k_contact", r->k, r->law == DC_CONTACT_HERTZ ? "contact_k [N/mm^1.5]"
-	                                                      : "contact_k [N/mm]");
-	if (r->law == DC_CONTACT_HOOKE && r->ramp > 0)
-		var_d(f, "ramp", r->ramp, "contact_ramp [mm]");
+	terms_part(c, DC_TERM_LAMMPS_VARS, f);
 	fprintf(f, "# load\n");
 	var_d(f, "span", dv->span, "R_r - R_c [mm]: eps = d / span");
 	var_d(f, "d_max", dv->d_max, "eps_max span: the final clamp height [mm]");
@@ -478,10 +428,10 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 	var_l(f, "dump_steps", p->dump_every > 0 ? p->dump_every : p->steps,
 	      "load steps between snapshots");
 
-	lines(f, deck_setup);
-	lines(f, r->law == DC_CONTACT_HERTZ ? ring_hertz
-	         : r->ramp > 0              ? ring_hooke_ramp
-	                                    : ring_hooke);
+	lines(f, deck_system);
+	terms_part(c, DC_TERM_LAMMPS_STYLE, f);
+	lines(f, deck_system_end);
+	terms_part(c, DC_TERM_LAMMPS_FIX, f);
 	lines(f, deck_common);
 	return DC_OK;
 }

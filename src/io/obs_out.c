@@ -11,6 +11,7 @@
 
 #include "dcone/obs_out.h"
 #include "dcone/plot3d.h"
+#include "terms/term.h"
 
 enum { NRAY = 12 };
 
@@ -314,7 +315,7 @@ int dc_obs_out_write_figures(struct dc_obs_out *o, const char *dir, const struct
 	if (rc != DC_OK)
 		return rc;
 	const size_t ne = (size_t)(nev > 0 ? nev : 1);
-	double *buf = malloc((5 * (size_t)nrows + 2 * ne) * sizeof *buf);
+	double *buf = malloc(((2 + DC_NTERMS) * (size_t)nrows + 2 * ne) * sizeof *buf);
 	int *evn = malloc(2 * ne * sizeof *evn);
 	double *xs = malloc((size_t)3 * NP * (size_t)n * sizeof *xs);
 	double *cz = malloc((size_t)2 * NP * (size_t)n * sizeof *cz);
@@ -325,19 +326,21 @@ int dc_obs_out_write_figures(struct dc_obs_out *o, const char *dir, const struct
 		rc = DC_ENOMEM;
 		goto out;
 	}
-	double *ev_eps = buf + 5 * (size_t)nrows, *ev_force = ev_eps + ne;
+	double *ev_eps = buf + (2 + DC_NTERMS) * (size_t)nrows, *ev_force = ev_eps + ne;
 	struct dc_plot_series ps = {
-		.n = nrows, .eps = buf, .force = buf + nrows, .E_stretch = buf + 2 * nrows,
-		.E_bend = buf + 3 * nrows, .E_contact = buf + 4 * nrows, .nev = nev,
+		.n = nrows, .eps = buf, .force = buf + nrows, .nterm = DC_NTERMS, .nev = nev,
 		.ev_eps = ev_eps, .ev_force = ev_force, .ev_n_before = evn, .ev_n_after = evn + ne,
 		.F_c = sum.F_c, .eps_c = sum.eps_c,
 	};
+	for (int t = 0; t < DC_NTERMS; t++) {
+		ps.E[t] = buf + (2 + t) * (size_t)nrows;
+		ps.E_legend[t] = dc_term_registry[t]->legend;
+	}
 	for (int k = 0; k < nrows; k++) {
 		buf[k] = rows[k].eps;
 		buf[nrows + k] = rows[k].force;
-		buf[2 * nrows + k] = rows[k].E_stretch;
-		buf[3 * nrows + k] = rows[k].E_bend;
-		buf[4 * nrows + k] = rows[k].E_contact;
+		for (int t = 0; t < DC_NTERMS; t++)
+			buf[(2 + t) * (size_t)nrows + k] = rows[k].E[t];
 	}
 	for (int k = 0; k < nev; k++) {
 		ev_eps[k] = ev[k].eps;

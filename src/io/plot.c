@@ -614,9 +614,17 @@ int dc_plot_energy(const char *path, const struct dc_plot_series *s, char *err)
 {
 	struct fig f;
 	struct axis x, y;
-	const double *curve[3] = { s->E_stretch, s->E_bend, s->E_contact };
-	const char *name[3] = { "\xe2\x80\x94 stretching", "\xe2\x80\x94 bending", "\xe2\x80\x94 ring contact" };
-	const int colour[3] = { 3, 2, 4 };
+	/* each curve's colour, in order */
+	static const int palette[] = { 3, 2, 4, 8, 9, 10, 11, 12 };
+	enum { NPAL = sizeof palette / sizeof palette[0] };
+	const int nc = s->nterm < DC_NTERMS ? (s->nterm > 0 ? s->nterm : 0) : DC_NTERMS;
+	const double *const *curve = s->E;
+	char name[DC_NTERMS][64];
+	int colour[DC_NTERMS];
+	for (int c = 0; c < nc; c++) {
+		snprintf(name[c], sizeof name[c], "\xe2\x80\x94 %s", s->E_legend[c]);
+		colour[c] = palette[c % NPAL];
+	}
 	int rc = fig_begin(&f, path, err);
 	if (rc != DC_OK)
 		return rc;
@@ -626,11 +634,11 @@ int dc_plot_energy(const char *path, const struct dc_plot_series *s, char *err)
 	range(s->n, s->eps, &x.lo, &x.hi);
 	/* log10 of the positive energies, at most six decades below the largest */
 	double top = -INFINITY, bot = INFINITY;
-	for (int c = 0; c < 3; c++)
+	for (int c = 0; c < nc; c++)
 		for (int i = 0; curve[c] && i < s->n; i++)
 			if (curve[c][i] > 0 && isfinite(curve[c][i]))
 				top = fmax(top, log10(curve[c][i]));
-	for (int c = 0; c < 3; c++)
+	for (int c = 0; c < nc; c++)
 		for (int i = 0; curve[c] && i < s->n; i++)
 			if (curve[c][i] > 0 && log10(curve[c][i]) > top - 6)
 				bot = fmin(bot, log10(curve[c][i]));
@@ -648,9 +656,9 @@ int dc_plot_energy(const char *path, const struct dc_plot_series *s, char *err)
 	frame(&x, &y, "confinement #ge = d/(R#dr#u - R#dc#u)", "energy [mJ]");
 	plmtex("t", 3.0, 0.5, 0.5, "energy of the sheet (log scale)");
 	plwidth(2);
-	const char *text[5];
-	int col[5], nl = 0;
-	for (int c = 0; c < 3; c++) {
+	const char *text[DC_NTERMS + 1];
+	int col[DC_NTERMS + 1], nl = 0;
+	for (int c = 0; c < nc; c++) {
 		if (!curve[c])
 			continue;
 		plcol0(colour[c]);

@@ -19,6 +19,7 @@
 #include "dcone/params.h"
 #include "dcone/provenance.h"
 #include "dcone/rundir.h"
+#include "terms/term.h"
 
 /* The files a run writes, relative to DIR: paths are built from this list
  * and mode FORCE clears exactly these (and the numbered files below). */
@@ -69,7 +70,7 @@ struct dc_rundir {
 	int nrows;
 	int first_step;          /* first step of this session */
 	struct dc_log *log;
-	double *f_contact, *e_stretch, *e_bend;  /* n: snapshot columns */
+	double *term_col;      /* 2 DC_NTERMS n: the terms' snapshot columns */
 	int *tri, ntri;          /* the lattice's triangles (parameter vtk) */
 	double *x_last;          /* 3n: the positions of the last step written (the step
 	                            before a first cone gets a snapshot from them) */
@@ -297,37 +298,59 @@ static int first_cone_step(const struct dc_rundir *r)
 	return -1;
 }
 
+/* The snapshot columns of the experiment's terms at x into cols (their
+ * values in r->term_col): first each term's per-particle force magnitude
+ * (the ring: f_contact [N]), then each term's per-particle energy
+ * (e_stretch: half of each bond to each end, e_bend: the triplet to its
+ * middle [mJ]).  Returns their number. */
+static int term_columns(struct dc_rundir *r, const double *x, struct dc_column *cols)
+{
+	const struct dc_term_src src = { dc_experiment_sheet(r->ex), dc_experiment_ring(r->ex) };
+	const int n = src.sheet->n;
+	struct dc_term t[DC_NTERMS];
+	const int nt = dc_terms_bind(&src, t);
+	int nc = 0;
+	for (int pass = 0; pass < 2; pass++)
+		for (int k = 0; k < nt; k++) {
+			const struct dc_term_ops *o = t[k].ops;
+			const char *name = pass == 0 ? o->snap_force : o->snap_energy;
+			if (!name)
+				continue;
+			double *v = r->term_col + (size_t)nc * (size_t)n;
+			if (pass == 0) {
+				o->particle_force(t[k].data, n, x, v);
+			} else {
+				memset(v, 0, (size_t)n * sizeof *v);
+				o->per_particle(t[k].data, n, x, v);
+			}
+			cols[nc++] = (struct dc_column){ name, v };
+		}
+	return nc;
+}
+
 /* The snapshot of step at positions x. */
 static int write_snapshot_of(struct dc_rundir *r, int step, const double *x, char *err)
 {
 	const struct dc_sheet *s = dc_experiment_sheet(r->ex);
-	const struct dc_ring *ring = dc_experiment_ring(r->ex);
 	char path[4200];
 	const int n = s->n;
 
 	int rc = dc_snapshot_path(path, sizeof path, r->dir, step, err);
 	if (rc != DC_OK)
 		return rc;
-	memset(r->e_stretch, 0, (size_t)n * sizeof *r->e_stretch);
-	memset(r->e_bend, 0, (size_t)n * sizeof *r->e_bend);
-	dc_stretch_per_particle(&s->bonds, x, r->e_stretch);
-	dc_bend_per_particle(&s->trip, x, r->e_bend);
-	for (int i = 0; i < n; i++) {
-		double fp[3] = { 0, 0, 0 };
-		dc_ring_single(ring, x + 3 * i, fp);
-		r->f_contact[i] = sqrt(fp[0] * fp[0] + fp[1] * fp[1] + fp[2] * fp[2]);
-	}
+	/* the terms' columns: each one's force magnitudes (f_NAME), then each
+	 * one's energies (e_NAME) */
+	struct dc_column cols[2 * DC_NTERMS + 4];
+	int ncols = term_columns(r, x, cols);
 	dc_obs_out_fields(&r->obs, x);
-	const struct dc_column cols[] = {
-		{ "f_contact", r->f_contact },   /* |ring contact force| [N] */
-		{ "e_stretch", r->e_stretch },   /* [mJ], half of each bond */
-		{ "e_bend", r->e_bend },         /* [mJ], triplet to its middle */
+	const struct dc_column more[] = {
 		{ "S_rr", r->obs.S_rr },         /* 2PK stress, reference polar frame [N/mm] */
 		{ "S_pp", r->obs.S_pp },
 		{ "S_rp", r->obs.S_rp },
 		{ "e_bend_density", r->obs.e_bend_density },  /* e_bend / A_0 [mJ/mm^2] */
 	};
-	const int ncols = (int)(sizeof cols / sizeof cols[0]);
+	for (size_t c = 0; c < sizeof more / sizeof more[0]; c++)
+		cols[ncols++] = more[c];
 	rc = dc_dump_write(path, step, n, x, s->clamped, NULL, cols, ncols, err);
 	if (rc == DC_OK && r->p.vtk)
 		rc = write_vtu(r, step, x, cols, ncols, err);
@@ -403,12 +426,18 @@ static int write_step(struct dc_rundir *r, const struct dc_step *st, char *err)
 
 static void log_step(struct dc_rundir *r, const struct dc_step *st)
 {
+	/* each term's energy under its short name: "E_s 1.2 E_b 3.4 ..." */
+	char energies[DC_NTERMS * 40] = "";
+	size_t o = 0;
+	for (int k = 0; k < DC_NTERMS && o < sizeof energies; k++)
+		o += (size_t)snprintf(energies + o, sizeof energies - o, "%s%s %.6g", k ? " " : "",
+		                      dc_term_registry[k]->log_name, st->E[k]);
 	dc_log_printf(r->log,
-	              "step %d/%d eps %.6g d %.6g mm F %.9g N E_s %.6g E_b %.6g E_c %.6g mJ "
+	              "step %d/%d eps %.6g d %.6g mm F %.9g N %s mJ "
 	              "contacts %d residual %.3g N iterations %d %s stable %d shifted %d "
 	              "%.3f s",
-	              st->step, dc_experiment_last_step(&r->p), st->eps, st->d, st->force, st->E_stretch,
-	              st->E_bend, st->E_contact, st->n_contact, st->residual, st->iterations,
+	              st->step, dc_experiment_last_step(&r->p), st->eps, st->d, st->force, energies,
+	              st->n_contact, st->residual, st->iterations,
 	              st->converged ? "converged" : "NOT-CONVERGED", st->stable, st->n_shifted,
 	              st->seconds);
 	if (r->p.protocol == DC_PROTOCOL_DAMPED)
@@ -813,12 +842,10 @@ static int alloc_run(struct dc_rundir *r, const struct dc_checkpoint *ck, char *
 {
 	const int n = dc_experiment_sheet(r->ex)->n;
 	r->rows = calloc((size_t)dc_experiment_last_step(&r->p) + 1, sizeof *r->rows);
-	r->f_contact = malloc((size_t)n * sizeof *r->f_contact);
-	r->e_stretch = malloc((size_t)n * sizeof *r->e_stretch);
-	r->e_bend = malloc((size_t)n * sizeof *r->e_bend);
+	r->term_col = malloc(2 * DC_NTERMS * (size_t)n * sizeof *r->term_col);
 	r->x_last = malloc(3 * (size_t)n * sizeof *r->x_last);
 	r->x_last_step = -1;
-	if (!r->rows || !r->f_contact || !r->e_stretch || !r->e_bend || !r->x_last) {
+	if (!r->rows || !r->term_col || !r->x_last) {
 		char what[DC_ERRLEN];
 		steps_need(r, what, sizeof what);
 		snprintf(err, DC_ERRLEN, "out of memory for %d particles and the step records: %.400s",
@@ -853,9 +880,7 @@ static void rundir_free(struct dc_rundir *r)
 		return;
 	dc_experiment_destroy(r->ex);
 	free(r->rows);
-	free(r->f_contact);
-	free(r->e_stretch);
-	free(r->e_bend);
+	free(r->term_col);
 	free(r->tri);
 	free(r->x_last);
 	free(r->prov);

@@ -21,9 +21,10 @@ static const struct dc_step_column COLUMNS[] = {
 	STEP_COL(eps, DC_COL_DOUBLE, "", "confinement eps = d / (R_r - R_c)", 0),
 	STEP_COL(d, DC_COL_DOUBLE, "mm", "height of the clamp above the ring's plane of contact", 0),
 	STEP_COL(force, DC_COL_DOUBLE, "N", "reaction on the clamp, dE/dd", 0),
-	STEP_COL(E_stretch, DC_COL_DOUBLE, "mJ", "stretching energy", 0),
-	STEP_COL(E_bend, DC_COL_DOUBLE, "mJ", "bending energy", 0),
-	STEP_COL(E_contact, DC_COL_DOUBLE, "mJ", "ring contact energy", 0),
+	/* the energy terms' columns E_NAME (dcone/terms.h) */
+#define TERM_COL(name, title) STEP_COL(E_##name, DC_COL_DOUBLE, "mJ", title, 0),
+	DC_TERMS(TERM_COL)
+#undef TERM_COL
 	STEP_COL(n_contact, DC_COL_INT, "", "particles touching the ring", 0),
 	STEP_COL(max_penetration, DC_COL_DOUBLE, "mm", "largest penetration into the ring", 0),
 	STEP_COL(residual, DC_COL_DOUBLE, "N", "largest force on a free particle at the end", 0),

@@ -237,9 +237,10 @@ static void add_noise(const struct dc_experiment *ex, double *x)
  * step 1 it is the secant through the last two equilibria, x + s (x -
  * x_prev); dc_experiment_next sets x_prev = x after a snap, so that the
  * step after one starts from its equilibrium (only the clamp moved).  With
- * track, a particle in contact with the ring in x keeps its penetration
- * (dc_ring_normal, forces.h): the secant would lift it off the lip.  Returns the
- * number of particles track moved. */
+ * track, the terms put back the particles they hold in x (dc_model_follow:
+ * a particle in contact with the ring keeps its penetration, which the
+ * secant would lift off the lip).  Returns the number of particles track
+ * moved. */
 static int predict(struct dc_experiment *ex, int from_flat, double d, int track)
 {
 	const int n = ex->sheet.n;
@@ -260,15 +261,8 @@ static int predict(struct dc_experiment *ex, int from_flat, double d, int track)
 		double s = ex->d != ex->d_prev ? (d - ex->d) / (ex->d - ex->d_prev) : 0.0;
 		for (int i = 0; i < 3 * n; i++)
 			ex->x_try[i] = ex->x[i] + s * (ex->x[i] - ex->x_prev[i]);
-		double dist, dist_t;
-		for (int i = 0; track && i < n; i++)
-			if (!ex->sheet.clamped[i] &&
-			    dc_ring_normal(&ex->ring, ex->x + 3 * i, &dist, NULL) &&
-			    !(dc_ring_normal(&ex->ring, ex->x_try + 3 * i, &dist_t, NULL) &&
-			      dist_t == dist)) {
-				dc_ring_place(&ex->ring, ex->x_try + 3 * i, dist);
-				moved++;
-			}
+		if (track)
+			moved = dc_model_follow(&ex->model, ex->x, ex->x_try);
 	}
 	for (int i = 0; i < n; i++)
 		if (ex->sheet.clamped[i])
@@ -390,6 +384,13 @@ static double clamp_force(const struct dc_experiment *ex, const double *f)
 }
 
 /* protocol = damped: MD from the last row to step k. */
+void dc_step_set_energies(struct dc_step *st, const struct dc_energy *e)
+{
+	memcpy(st->E, e->term, sizeof st->E);
+	st->n_contact = e->n_contact;
+	st->max_penetration = e->max_pen;
+}
+
 static int next_damped(struct dc_experiment *ex, struct dc_step *st, int k, char *err)
 {
 	const struct dc_params *p = &ex->p;
@@ -424,18 +425,16 @@ static int next_damped(struct dc_experiment *ex, struct dc_step *st, int k, char
 		st->iterations = (int)(nsteps < INT_MAX ? nsteps : INT_MAX);
 	}
 	st->force = clamp_force(ex, ex->fmd);
-	st->E_stretch = r.e.stretch;
-	st->E_bend = r.e.bend;
-	st->E_contact = r.e.contact;
-	st->n_contact = r.e.n_contact;
-	st->max_penetration = r.e.max_pen;
+	dc_step_set_energies(st, &r.e);
 	st->residual = r.residual;
 	st->E_kin = r.E_kin;
 	st->time = (double)ex->md_step * ex->md.dt;
 	/* "converged": the dynamics stayed finite (a damped row is a state
 	 * along the trajectory, not an equilibrium: residual says how far) */
-	st->converged = isfinite(r.residual) && isfinite(r.e.stretch + r.e.bend + r.e.contact +
-	                                                 r.E_kin);
+	double Epot = r.e.term[0];
+	for (int t = 1; t < DC_NTERMS; t++)
+		Epot += r.e.term[t];
+	st->converged = isfinite(r.residual) && isfinite(Epot + r.E_kin);
 	st->stable = -1;
 	st->n_shifted = 0;
 	st->eps_unstable = NAN;   /* no solver says where a branch was lost */
@@ -526,11 +525,7 @@ static int quasistatic_step(struct dc_experiment *ex, int k, int from_flat, doub
 	st->eps = eps;
 	st->d = d;
 	st->force = clamp_force(ex, ex->f);
-	st->E_stretch = e.stretch;
-	st->E_bend = e.bend;
-	st->E_contact = e.contact;
-	st->n_contact = e.n_contact;
-	st->max_penetration = e.max_pen;
+	dc_step_set_energies(st, &e);
 	st->residual = dc_model_residual(&ex->model, ex->f);
 	st->iterations = r.iterations;
 	st->converged = r.outcome == DC_MIN_CONVERGED;

@@ -120,9 +120,10 @@ static int check_opts(const struct dc_fire_opts *o, char *err)
 enum { PAR_MIN = 4096 };
 
 /* Copies the free particles' positions of x into xs, or back (dir < 0). */
-static void save_free(int nfree, const int *part, double *x, double *xs, int dir)
+static void save_free(int nfree, const int *part, double *x, double *xs, int dir, int T)
 {
-#pragma omp parallel for schedule(static) if (nfree >= PAR_MIN)
+	(void)T;
+#pragma omp parallel for schedule(static) num_threads(T) if (nfree >= PAR_MIN)
 	for (int q = 0; q < nfree; q++)
 		for (int c = 0; c < 3; c++) {
 			if (dir > 0)
@@ -146,6 +147,8 @@ int dc_fire_minimize(const struct dc_model *m, double *x,
                      char *err)
 {
 	const int n = m->sheet->n;
+	const int T = dc_model_threads(m);   /* the model's threads */
+	(void)T;
 	memset(r, 0, sizeof *r);
 	r->stable = -1;
 	r->residual = NAN;
@@ -220,7 +223,7 @@ int dc_fire_minimize(const struct dc_model *m, double *x,
 		}
 		it++;
 		double P = 0.0, vv = 0.0, ff = 0.0, v2max = 0.0;
-#pragma omp parallel for schedule(static) if (nfree >= PAR_MIN) \
+#pragma omp parallel for schedule(static) num_threads(T) if (nfree >= PAR_MIN) \
 	reduction(+ : P, vv, ff) reduction(max : v2max)
 		for (int q = 0; q < nfree; q++) {
 			const double *fp = f + 3 * part[q], *vq = v + 3 * q;
@@ -256,13 +259,13 @@ int dc_fire_minimize(const struct dc_model *m, double *x,
 			if (!v_zero) {
 				/* half step back, then the forces there */
 				const double hb = 0.5 * fmin(dt, dtv);
-				save_free(nfree, part, x, xs, 1);
-#pragma omp parallel for schedule(static) if (nfree >= PAR_MIN)
+				save_free(nfree, part, x, xs, 1, T);
+#pragma omp parallel for schedule(static) num_threads(T) if (nfree >= PAR_MIN)
 				for (int q = 0; q < nfree; q++)
 					for (int c = 0; c < 3; c++)
 						x[3 * part[q] + c] -= hb * v[3 * q + c];
 				if (evaluate(m, x, f, &e, &res) != 0) {
-					save_free(nfree, part, x, xs, -1);
+					save_free(nfree, part, x, xs, -1, T);
 					r->outcome = DC_MIN_NAN;
 					break;
 				}
@@ -277,8 +280,8 @@ int dc_fire_minimize(const struct dc_model *m, double *x,
 			dtv = o->max_step / vmax;
 		/* semi-implicit Euler with the FIRE mixing */
 		const double dtf = dtv * inv_m;
-		save_free(nfree, part, x, xs, 1);
-#pragma omp parallel for schedule(static) if (nfree >= PAR_MIN)
+		save_free(nfree, part, x, xs, 1, T);
+#pragma omp parallel for schedule(static) num_threads(T) if (nfree >= PAR_MIN)
 		for (int q = 0; q < nfree; q++) {
 			const int p = part[q];
 			for (int c = 0; c < 3; c++) {
@@ -291,7 +294,7 @@ int dc_fire_minimize(const struct dc_model *m, double *x,
 		}
 		v_zero = 0;
 		if (evaluate(m, x, f, &e, &res) != 0) {
-			save_free(nfree, part, x, xs, -1);
+			save_free(nfree, part, x, xs, -1, T);
 			r->outcome = DC_MIN_NAN;
 			break;
 		}

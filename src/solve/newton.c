@@ -496,60 +496,18 @@ static void gather(const struct dc_hess *H, const double *f, double *v)
 			v[3 * q + a] = f[3 * H->part[q] + a];
 }
 
-/* A particle that a trial step brings into the ring from out of reach is
- * put this fraction of the reach inside the lip (below), or shallower:
- * where its contact force is ENTRY_FORCE ftol. */
-#define ENTRY_DEPTH 1e-9
-#define ENTRY_FORCE 0.1
-
-/* xt = x + alpha p on the free particles; a particle in contact with the
- * ring at x moves over the lip instead (dc_ring_normal, forces.h): its distance
- * from the ring's centre-line changes by the normal part of alpha p, as
- * in the linear model, and its tangential part follows the surface.
- *
- * A particle out of reach at x that the straight step brings into the ring
- * stops at the lip: it is placed on the normal through its trial position,
- * entry = min(ENTRY_DEPTH reach, ENTRY_FORCE ftol / k) inside (3.3e-13 mm
- * on the default experiment, against equilibrium penetrations of 2e-8 to
- * 4e-7 mm; the positions' round-off there is ~1e-14 mm), so that the next iterate's
- * Hessian holds its contact stiffness and the next step gives it its
- * penetration.  H at x knows nothing of the ring there, so the straight
- * step would sink it as deep as the linear model goes, and the penalty
- * energy of that (1e-4 mm at contact_k = 3000 N/mm: 5-35 % of the sheet's
- * energy) made the line search cut the step to 1e-3-1e-1 while contacts
- * came in one or two an iteration.  Only where the stiffness is k from
- * the first contact on (Hooke without a ramp): with Hertz or a ramp it
- * vanishes at the lip, so the Hessian would not hold the contact either
- * (and with Hertz the default sheet took 368 iterations over eps 0 -> 0.2
- * instead of 351, its third cone another branch).  Measured
- * (docs/performance.md): the first load step from the flat sheet 14 -> 6
- * iterations (5,815 particles), 21 -> 6 (49,933); eps 0 -> 1 of the
- * default experiment 2,041 -> 1,880 iterations, the same events, forces
- * within 8e-9 N.  The depth's force is below ftol: a particle whose
- * equilibrium is at the lip's edge (no contact force) would otherwise be
- * put back at the depth at every step in, and feel k entry there (1.2e-6
- * N at 1e-9 reach on a coarse thin sheet, where Newton stalled at that
- * residual). */
+/* xt = x + alpha p on the free particles; the terms then move the particles
+ * they hold over their surfaces (dc_model_trial: the ring's lip). */
 static void trial(const struct dc_hess *H, const struct dc_model *m, const double *x,
                   const double *p, double alpha, double ftol, double *xt)
 {
 	memcpy(xt, x, 3 * (size_t)m->sheet->n * sizeof *xt);
-	const int at_lip = m->ring && m->ring->law == DC_CONTACT_HOOKE && m->ring->ramp == 0.0;
-	const double entry = at_lip ? fmin(ENTRY_DEPTH * m->ring->reach,
-	                                   ENTRY_FORCE * ftol / m->ring->k) : 0.0;
 	for (int q = 0; q < H->nfree; q++) {
 		const int i = H->part[q];
 		for (int a = 0; a < 3; a++)
 			xt[3 * i + a] += alpha * p[3 * q + a];
-		double dist, nv[3];
-		if (m->ring && dc_ring_normal(m->ring, x + 3 * i, &dist, nv)) {
-			double dn = alpha * (nv[0] * p[3 * q] + nv[1] * p[3 * q + 1] +
-			                     nv[2] * p[3 * q + 2]);
-			dc_ring_place(m->ring, xt + 3 * i, dist + dn);
-		} else if (at_lip && dc_ring_normal(m->ring, xt + 3 * i, &dist, NULL)) {
-			dc_ring_place(m->ring, xt + 3 * i, m->ring->reach - entry);
-		}
 	}
+	dc_model_trial(m, H, x, p, alpha, ftol, xt);
 }
 
 /* Direction of most negative curvature of H, by inverse iteration with the

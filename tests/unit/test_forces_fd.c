@@ -78,9 +78,9 @@ static void term_hessian(const struct term *T, const double *x, struct dc_hess *
 {
 	dc_hess_zero(H);
 	switch (T->kind) {
-	case T_STRETCH: dc_stretch_hessian(&fx.s.bonds, x, H); break;
-	case T_BEND: dc_bend_hessian(&fx.s.trip, x, H); break;
-	default: dc_ring_hessian(T->ring, fx.s.n, x, H); break;
+	case T_STRETCH: dc_stretch_hessian(&fx.s.bonds, x, H, 0); break;
+	case T_BEND: dc_bend_hessian(&fx.s.trip, x, H, 0); break;
+	default: dc_ring_hessian(T->ring, fx.s.n, x, H, 0); break;
 	}
 }
 

@@ -1,0 +1,28 @@
+/* The registry of energy terms: the tables of DC_TERMS (dcone/terms.h), in
+ * its order. */
+#include <string.h>
+
+#include "terms/term.h"
+
+#define TERM_ENTRY(name, title) &dc_term_##name,
+const struct dc_term_ops *const dc_term_registry[DC_NTERMS] = { DC_TERMS(TERM_ENTRY) };
+#undef TERM_ENTRY
+
+const struct dc_term_ops *dc_term_find(const char *name)
+{
+	for (int k = 0; k < DC_NTERMS; k++)
+		if (name && strcmp(dc_term_registry[k]->name, name) == 0)
+			return dc_term_registry[k];
+	return NULL;
+}
+
+int dc_terms_bind(const struct dc_term_src *src, struct dc_term *t)
+{
+	int nt = 0;
+	for (int k = 0; k < DC_NTERMS; k++) {
+		const void *data = dc_term_registry[k]->bind(src);
+		if (data)
+			t[nt++] = (struct dc_term){ dc_term_registry[k], data, k };
+	}
+	return nt;
+}

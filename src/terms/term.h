@@ -1,0 +1,123 @@
+/* The energy-term interface.  A term is one source file src/terms/NAME.c
+ * that defines one const struct dc_term_ops dc_term_NAME (a table of
+ * function pointers, as CoMD's potentials and LAMMPS's styles); the list of
+ * terms is DC_TERMS (dcone/terms.h) and the registry (terms/registry.c)
+ * holds their tables in that order.  The model (dcone/model.h) binds every
+ * registered term to its set-up (bind: the term's data, or NULL where the
+ * set-up does not have it) and evaluates and assembles by walking the bound
+ * list: nothing outside a term's file knows what the term computes.
+ *
+ * Every evaluation is over flat double[3n] arrays, pure (no globals, no
+ * I/O, no allocation); forces are added (-dE/dx into f, never zeroed) and
+ * Hessian blocks added into H.  A term's items (bonds, triplets,
+ * particles, ...) are numbered 0 .. count - 1: on T threads thread id
+ * evaluates the id-th contiguous share of each term's items into its own
+ * force array (dc_model_eval), so the result depends on T only. */
+#ifndef DCONE_TERMS_TERM_H
+#define DCONE_TERMS_TERM_H
+
+#include <stdio.h>
+
+#include "dcone/forces.h"
+#include "dcone/hessian.h"
+#include "dcone/sheet.h"
+#include "dcone/terms.h"
+
+/* What a term is built from: the set-up's sheet and its ring (NULL: no
+ * ring). */
+struct dc_term_src {
+	const struct dc_sheet *sheet;
+	const struct dc_ring *ring;
+};
+
+/* Contact statistics of a term that has them (has_contact). */
+struct dc_term_contact {
+	int n_contact;         /* items in contact */
+	double max_pen;        /* largest penetration [mm] */
+};
+
+/* What a term writes into the LAMMPS deck (src/io/lammps_export.c). */
+enum dc_term_lammps_part {
+	DC_TERM_LAMMPS_VARS,   /* its "variable NAME index VALUE" parameter lines */
+	DC_TERM_LAMMPS_STYLE,  /* its styles and coefficients (system section) */
+	DC_TERM_LAMMPS_FIX     /* its fixes, after the system section */
+};
+
+/* "variable NAME index VALUE   # comment" with aligned columns (the
+ * deck's parameter lines). */
+static inline void dc_term_lammps_var(FILE *f, const char *name, double v,
+                                      const char *comment)
+{
+	char val[40];
+	snprintf(val, sizeof val, "%.17g", v);
+	fprintf(f, "variable %-13s index %-24s # %s\n", name, val, comment);
+}
+
+struct dc_term_ops {
+	const char *name;      /* "stretch": its line of DC_TERMS (dcone/terms.h) */
+	const char *legend;    /* "stretching": the energy figure's legend */
+	const char *log_name;  /* "E_s": its energy in log.txt's step lines */
+	const char *const *keys;  /* the parameter keys its data comes from
+	                             (NULL-terminated) */
+	/* Its data in the set-up, or NULL: the term is not active there. */
+	const void *(*bind)(const struct dc_term_src *src);
+	/* The number of its items (n: the sheet's particles). */
+	int (*count)(const void *data, int n);
+	/* Energy of the items [lo, hi) and their forces added into f; c (if
+	 * the term has_contact) gets those items' contact statistics. */
+	double (*range)(const void *data, int lo, int hi, const double *restrict x,
+	                double *restrict f, struct dc_term_contact *c);
+	/* Energy of all items, no forces (c as range). */
+	double (*energy)(const void *data, int n, const double *x, struct dc_term_contact *c);
+	/* Adds its Hessian blocks of the free dofs into H, its parallel loops
+	 * on nthreads threads. */
+	void (*hessian)(const void *data, int n, const double *x, struct dc_hess *H,
+	                int nthreads);
+	/* Adds each particle's share of its energy into e[n]. */
+	void (*per_particle)(const void *data, int n, const double *x, double *e);
+	/* Snapshot columns (NULL: none): per-particle energy (e_NAME, from
+	 * per_particle), and per-particle force magnitude (from particle_force,
+	 * which sets |force of the term on particle i| into g[i]). */
+	const char *snap_energy;
+	const char *snap_force;
+	void (*particle_force)(const void *data, int n, const double *x, double *g);
+	int has_contact;       /* 1: range and energy fill the contact statistics */
+	/* Optional projection of trial points (NULL: none).
+	 * trial: xt = x + alpha p on the free particles (part[q], q < nfree, p by
+	 * free index) has been set; moves the particles this term holds so that
+	 * they follow its surface (ftol: the solver's force tolerance [N]).
+	 * follow: xt is a predictor (x the last equilibrium); moves the free
+	 * particles this term holds back to their state in x; returns how many
+	 * it moved. */
+	void (*trial)(const void *data, int nfree, const int *part, const double *x,
+	              const double *p, double alpha, double ftol, double *xt);
+	int (*follow)(const void *data, int n, const unsigned char *fixed, const double *x,
+	              double *xt);
+	/* Writes its lines of each part of the LAMMPS deck (NULL: none; the
+	 * deck's writer checks the stream). */
+	void (*lammps)(const void *data, enum dc_term_lammps_part part, FILE *f);
+};
+
+/* A term bound to a set-up: what the model's list holds. */
+struct dc_term {
+	const struct dc_term_ops *ops;
+	const void *data;
+	int slot;              /* its index in DC_TERMS (dc_energy.term[slot]) */
+};
+
+/* Each term's table, defined in its own file. */
+#define DC_TERM_DECL_(name, title) extern const struct dc_term_ops dc_term_##name;
+DC_TERMS(DC_TERM_DECL_)
+#undef DC_TERM_DECL_
+
+/* The registered terms, in DC_TERMS order (terms/registry.c). */
+extern const struct dc_term_ops *const dc_term_registry[DC_NTERMS];
+
+/* The registered term called name, or NULL. */
+const struct dc_term_ops *dc_term_find(const char *name);
+
+/* Binds every registered term to src: the active ones into t (up to
+ * DC_NTERMS), in registry order; returns their number. */
+int dc_terms_bind(const struct dc_term_src *src, struct dc_term *t);
+
+#endif /* DCONE_TERMS_TERM_H */
