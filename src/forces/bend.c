@@ -245,5 +245,6 @@ const struct dc_term_ops dc_term_bend = {
 	.hessian = bend_hessian,
 	.per_particle = bend_per_particle,
 	.snap_energy = "e_bend",
+	.lammps_energy = "eangle",
 	.lammps = bend_lammps,
 };

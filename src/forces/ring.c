@@ -404,5 +404,6 @@ const struct dc_term_ops dc_term_contact = {
 	.has_contact = 1,
 	.trial = contact_trial,
 	.follow = contact_follow,
+	.lammps_energy = "f_ring",
 	.lammps = contact_lammps,
 };

@@ -188,5 +188,6 @@ const struct dc_term_ops dc_term_stretch = {
 	.hessian = stretch_hessian,
 	.per_particle = stretch_per_particle,
 	.snap_energy = "e_stretch",
+	.lammps_energy = "ebond",
 	.lammps = stretch_lammps,
 };

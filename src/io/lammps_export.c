@@ -196,10 +196,40 @@ static void var_s(FILE *f, const char *name, const char *v, const char *comment)
 	fprintf(f, "variable %-13s index %-24s # %s\n", name, v, comment);
 }
 
+/* The energy terms in the deck's lines: @E their columns (E_stretch
+ * E_bend ...), @$ the values of those columns in a print, @Q the LAMMPS
+ * quantities they are, @V (a whole line) their definitions. */
+static void put_terms(FILE *f, char what)
+{
+	for (int k = 0; k < DC_NTERMS; k++) {
+		const struct dc_term_ops *o = dc_term_registry[k];
+		const char *sep = k ? " " : "";
+		if (what == 'E')
+			fprintf(f, "%sE_%s", sep, o->name);
+		else if (what == '$')
+			fprintf(f, "%s$(v_E_%s:%%.17g)", sep, o->name);
+		else if (what == 'Q')
+			fprintf(f, "%s%s", sep, o->lammps_energy);
+		else
+			fprintf(f, "variable        E_%s equal %s\n", o->name, o->lammps_energy);
+	}
+}
+
 static void lines(FILE *f, const char *const *text)
 {
-	for (; *text; text++)
-		fprintf(f, "%s\n", *text);
+	for (; *text; text++) {
+		if (strcmp(*text, "@V") == 0) {
+			put_terms(f, 'V');
+			continue;
+		}
+		for (const char *c = *text; *c; c++) {
+			if (c[0] == '@' && (c[1] == 'E' || c[1] == '$' || c[1] == 'Q'))
+				put_terms(f, *++c);
+			else
+				fputc(*c, f);
+		}
+		fputc('\n', f);
+	}
 }
 
 static const char *const deck_usage[] = {
@@ -239,11 +269,11 @@ static const char *const deck_usage[] = {
 	"#",
 	"# Output (in the current directory):",
 	"#   damped.txt    one row every md_per_step MD steps (at each load step's d):",
-	"#                 md_step time d eps F E_stretch E_bend E_contact n_contact",
+	"#                 md_step time d eps F @E n_contact",
 	"#                 residual ke",
 	"#   damped.dump   frames every dump_every MD steps: id type x y z",
 	"#   fire.txt      one row per load step after its minimization:",
-	"#                 step d eps F E_stretch E_bend E_contact n_contact residual",
+	"#                 step d eps F @E n_contact residual",
 	"#                 iterations converged",
 	"#   snapshots/step_NNNNNN.dump  (fire) load steps 0, dump_steps, ..., load_steps",
 	"#   log.lammps    LAMMPS's log (thermo output)",
@@ -292,12 +322,10 @@ static const char *const deck_common[] = {
 	"variable        d equal xcm(clamp,z)",
 	"variable        eps equal v_d/${span}",
 	"variable        F equal -c_fclamp",
-	"variable        E_stretch equal ebond",
-	"variable        E_bend equal eangle",
-	"variable        E_contact equal f_ring",
+	"@V",
 	"variable        n_contact equal c_ncontact",
 	"variable        residual equal c_fres",
-	"thermo_style    custom step time v_d v_F ebond eangle f_ring c_ncontact c_fres ke",
+	"thermo_style    custom step time v_d v_F @Q c_ncontact c_fres ke",
 	"thermo_modify   norm no format float %.10g",
 	"",
 	"if \"${protocol} == damped\" then \"jump SELF damped\" &",
@@ -310,10 +338,10 @@ static const char *const deck_common[] = {
 	"fix             damp free viscous ${gamma}",
 	"fix             pull clamp move linear 0.0 0.0 ${pull_speed}",
 	"fix             table all print ${md_per_step} \"$(step) $(time:%.10g) "
-	"$(v_d:%.17g) $(v_eps:%.17g) $(v_F:%.17g) $(v_E_stretch:%.17g) $(v_E_bend:%.17g) "
-	"$(v_E_contact:%.17g) $(v_n_contact:%.0f) $(v_residual:%.10g) $(ke:%.10g)\" &",
+	"$(v_d:%.17g) $(v_eps:%.17g) $(v_F:%.17g) @$ "
+	"$(v_n_contact:%.0f) $(v_residual:%.10g) $(ke:%.10g)\" &",
 	"                file damped.txt screen no title &",
-	"                \"# md_step time d eps F E_stretch E_bend E_contact n_contact "
+	"                \"# md_step time d eps F @E n_contact "
 	"residual ke\"",
 	"dump            sheet all custom ${dump_every} damped.dump id type x y z",
 	"dump_modify     sheet sort id format float %.17g",
@@ -328,7 +356,7 @@ static const char *const deck_common[] = {
 	"min_modify      norm max",
 	"thermo          ${fire_thermo}",
 	"shell           mkdir snapshots",
-	"print           \"# step d eps F E_stretch E_bend E_contact n_contact residual "
+	"print           \"# step d eps F @E n_contact residual "
 	"iterations converged\" file fire.txt screen no",
 	"variable        kk equal 0",
 	"variable        kname format kk %06.0f",
@@ -339,8 +367,8 @@ static const char *const deck_common[] = {
 	"variable        it0 equal $(step)",
 	"minimize        0.0 ${ftol} ${max_iter} ${max_eval}",
 	"variable        conv equal v_residual<=${ftol}",
-	"print           \"${k} $(v_d:%.17g) $(v_eps:%.17g) $(v_F:%.17g) $(v_E_stretch:%.17g) "
-	"$(v_E_bend:%.17g) $(v_E_contact:%.17g) $(v_n_contact:%.0f) $(v_residual:%.10g) "
+	"print           \"${k} $(v_d:%.17g) $(v_eps:%.17g) $(v_F:%.17g) @$ "
+	"$(v_n_contact:%.0f) $(v_residual:%.10g) "
 	"$(step-v_it0:%.0f) $(v_conv:%.0f)\" append fire.txt screen no",
 	"if \"$(v_kk%v_dump_steps) == 0 || ${k} == ${load_steps}\" then &",
 	"   \"write_dump all custom snapshots/step_${kname}.dump id type x y z modify sort id "

@@ -93,6 +93,8 @@ struct dc_term_ops {
 	              const double *p, double alpha, double ftol, double *xt);
 	int (*follow)(const void *data, int n, const unsigned char *fixed, const double *x,
 	              double *xt);
+	/* The LAMMPS quantity that is its energy in the deck ("ebond"). */
+	const char *lammps_energy;
 	/* Writes its lines of each part of the LAMMPS deck (NULL: none; the
 	 * deck's writer checks the stream). */
 	void (*lammps)(const void *data, enum dc_term_lammps_part part, FILE *f);

@@ -107,6 +107,7 @@ static void test_registry(void **state)
 		assert_non_null(o->per_particle);
 		assert_non_null(o->legend);
 		assert_non_null(o->log_name);
+		assert_non_null(o->lammps_energy);
 		assert_true(!o->snap_force || o->particle_force);
 		assert_non_null(o->keys);
 		for (const char *const *key = o->keys; *key; key++)
