@@ -154,10 +154,12 @@ static int positions(void *ctx, int step, double *x, char *err)
 
 /* Energies of x (the columns a dump does not have), and the model's forces
  * at x into f. */
-static void energies(const struct dc_sheet *s, const struct dc_ring *ring, const double *x,
+static void energies(const struct dc_sheet *s, const struct dc_experiment *ex, const double *x,
                      double *f, struct dc_step *row)
 {
-	const struct dc_model m = { .sheet = s, .ring = ring, .fixed = s->clamped, .nthreads = 1 };
+	const struct dc_model m = { .sheet = s, .ring = dc_experiment_ring(ex),
+	                            .params = dc_experiment_params(ex), .fixed = s->clamped,
+	                            .nthreads = 1 };
 	struct dc_energy e;
 	dc_model_eval(&m, x, f, &e);
 	dc_step_set_energies(row, &e);
@@ -501,7 +503,7 @@ static int analyze(struct analyze *A, const char *out, const char *pattern,
 				row->d = dc_experiment_d(&A->p, step);
 				row->eps = A->p.eps_max * step / A->p.steps;
 			}
-			energies(A->s, dc_experiment_ring(A->ex), x, f, row);
+			energies(A->s, A->ex, x, f, row);
 			if (pattern)
 				row->force = clamp_force(A->s, f);
 		}

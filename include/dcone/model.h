@@ -31,9 +31,13 @@ struct dc_energy {
 	double max_pen;   /* largest penetration [mm] */
 };
 
+struct dc_params;
+
 struct dc_model {
 	const struct dc_sheet *sheet;
 	const struct dc_ring *ring;     /* NULL: no ring */
+	const struct dc_params *params; /* NULL: terms that need parameters
+	                                   beyond the sheet and ring are off */
 	const double *f_ext;            /* NULL or 3n external forces [N] */
 	const unsigned char *fixed;     /* n: constrained particles */
 	int nthreads;                   /* 0: OpenMP default */

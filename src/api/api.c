@@ -181,6 +181,7 @@ int dc_driver_create(struct dc_driver **dp, const struct dc_case *c, char *err)
 	}
 	d->model.sheet = dc_experiment_sheet(d->ex);
 	d->model.ring = dc_experiment_ring(d->ex);
+	d->model.params = dc_experiment_params(d->ex);
 	d->model.fixed = d->model.sheet->clamped;
 	d->model.nthreads = 1;
 	*dp = d;

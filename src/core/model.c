@@ -24,7 +24,7 @@ int dc_model_threads(const struct dc_model *m)
 /* The model's terms: the registered ones bound to its sheet and ring. */
 static int bound_terms(const struct dc_model *m, struct dc_term *t)
 {
-	const struct dc_term_src src = { m->sheet, m->ring };
+	const struct dc_term_src src = { m->sheet, m->ring, m->params };
 	return dc_terms_bind(&src, t);
 }
 

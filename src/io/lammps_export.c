@@ -384,7 +384,7 @@ static const char *const deck_common[] = {
 /* Each term's lines of one part of the deck (terms/term.h). */
 static void terms_part(const struct deck_ctx *c, enum dc_term_lammps_part part, FILE *f)
 {
-	const struct dc_term_src src = { c->s, c->ring };
+	const struct dc_term_src src = { c->s, c->ring, c->p };
 	struct dc_term t[DC_NTERMS];
 	const int nt = dc_terms_bind(&src, t);
 	for (int k = 0; k < nt; k++)

@@ -305,7 +305,8 @@ static int first_cone_step(const struct dc_rundir *r)
  * middle [mJ]).  Returns their number. */
 static int term_columns(struct dc_rundir *r, const double *x, struct dc_column *cols)
 {
-	const struct dc_term_src src = { dc_experiment_sheet(r->ex), dc_experiment_ring(r->ex) };
+	const struct dc_term_src src = { dc_experiment_sheet(r->ex), dc_experiment_ring(r->ex),
+	                                 &r->p };
 	const int n = src.sheet->n;
 	struct dc_term t[DC_NTERMS];
 	const int nt = dc_terms_bind(&src, t);

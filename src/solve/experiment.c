@@ -133,6 +133,7 @@ int dc_experiment_create(struct dc_experiment **exp, const struct dc_params *p, 
 	ex->ring.ramp = p->contact_law == DC_CONTACT_HOOKE ? p->contact_ramp : 0.0;
 	ex->model.sheet = &ex->sheet;
 	ex->model.ring = &ex->ring;
+	ex->model.params = &ex->p;
 	ex->model.fixed = ex->sheet.clamped;
 	ex->model.nthreads = p->threads;
 	rc = dc_model_threads_init(&ex->model, err);

@@ -23,11 +23,15 @@
 #include "dcone/sheet.h"
 #include "dcone/terms.h"
 
-/* What a term is built from: the set-up's sheet and its ring (NULL: no
- * ring). */
+/* What a term is built from: the set-up's sheet, its ring (NULL: no ring)
+ * and the parameters it was made from (NULL: a model made of a sheet and a
+ * ring alone, as the tests make).  A term that needs parameters of its own
+ * reads them here (their keys in the parameter table, dcone/params.h) and
+ * is off without them. */
 struct dc_term_src {
 	const struct dc_sheet *sheet;
 	const struct dc_ring *ring;
+	const struct dc_params *params;
 };
 
 /* Contact statistics of a term that has them (has_contact). */
@@ -59,7 +63,9 @@ struct dc_term_ops {
 	const char *log_name;  /* "E_s": its energy in log.txt's step lines */
 	const char *const *keys;  /* the parameter keys its data comes from
 	                             (NULL-terminated) */
-	/* Its data in the set-up, or NULL: the term is not active there. */
+	/* Its data in the set-up (a pointer into src's sheet, ring or
+	 * parameters, which outlive the model), or NULL: the term is not active
+	 * there (the ring's contact without a ring). */
 	const void *(*bind)(const struct dc_term_src *src);
 	/* The number of its items (n: the sheet's particles). */
 	int (*count)(const void *data, int n);

@@ -71,7 +71,7 @@ static int setup(void **state)
 			m++;
 		}
 	fx.ring.z_t = zs / m + 0.5 * fx.ring.reach;
-	const struct dc_term_src src = { &fx.s, &fx.ring };
+	const struct dc_term_src src = { &fx.s, &fx.ring, NULL };
 	fx.nt = dc_terms_bind(&src, fx.t);
 	return 0;
 }
@@ -122,7 +122,7 @@ static void test_registry(void **state)
 	for (int k = 0; k < fx.nt; k++)
 		assert_int_equal(fx.t[k].slot, k);
 	/* without a ring: the ring's contact is not bound */
-	const struct dc_term_src bare = { &fx.s, NULL };
+	const struct dc_term_src bare = { &fx.s, NULL, NULL };
 	struct dc_term t[DC_NTERMS];
 	assert_int_equal(dc_terms_bind(&bare, t), DC_NTERMS - 1);
 }
