@@ -51,6 +51,10 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "run/obs_out.h"
+#include "dcone/analysis.h"
+#include "dcone/observe.h"
+#include "dcone/sheet.h"
+#include "model/model.h"
 
 static const char usage[] =
 	"usage: dcone analyze DIR [-o OUT] [--force] [cone_touch=VALUE] [cone_angle=ring|sheet]\n"
@@ -157,15 +161,17 @@ static int positions(void *ctx, int step, double *x, char *err)
 	return DC_EINVAL;
 }
 
-/* Energies of x (the columns a dump does not have). */
-static void energies(const struct dc_sheet *s, const struct dc_ring *ring, const double *x,
+/* Energies of x (the columns a dump does not have), and the model's forces
+ * at x into f. */
+static void energies(const struct dc_sheet *s, const struct dc_experiment *ex, const double *x,
                      double *f, struct dc_step *row)
 {
-	memset(f, 0, 3 * (size_t)s->n * sizeof *f);
-	row->E_stretch = dc_stretch_compute(&s->bonds, x, f);
-	row->E_bend = dc_bend_compute(&s->trip, x, f);
-	row->E_contact = dc_ring_compute(ring, s->n, x, f, &row->n_contact,
-	                                 &row->max_penetration);
+	const struct dc_model m = { .sheet = s, .ring = dc_experiment_ring(ex),
+	                            .params = dc_experiment_params(ex), .fixed = s->clamped,
+	                            .nthreads = 1 };
+	struct dc_energy e;
+	dc_model_eval(&m, x, f, &e);
+	dc_step_set_energies(row, &e);
 }
 
 /* The force on the clamp, -sum of the z forces of the model on the clamped
@@ -506,7 +512,7 @@ static int analyze(struct analyze *A, const char *out, const char *pattern,
 				row->d = dc_experiment_d(&A->p, step);
 				row->eps = A->p.eps_max * step / A->p.steps;
 			}
-			energies(A->s, dc_experiment_ring(A->ex), x, f, row);
+			energies(A->s, A->ex, x, f, row);
 			if (pattern)
 				row->force = clamp_force(A->s, f);
 		}

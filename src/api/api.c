@@ -182,6 +182,7 @@ int dc_driver_create(struct dc_driver **dp, const struct dc_case *c, char *err)
 	}
 	d->model.sheet = dc_experiment_sheet(d->ex);
 	d->model.ring = dc_experiment_ring(d->ex);
+	d->model.params = dc_experiment_params(d->ex);
 	d->model.fixed = d->model.sheet->clamped;
 	d->model.nthreads = 1;
 	*dp = d;
@@ -413,12 +414,25 @@ int dc_driver_forces(struct dc_driver *d, double *f, double *energies, char *err
 		return rc;
 	}
 	if (energies) {
-		energies[0] = e.stretch;
-		energies[1] = e.bend;
-		energies[2] = e.contact;
-		energies[3] = e.total;
+		memcpy(energies, e.term, sizeof e.term);
+		energies[DC_NTERMS] = e.total;
 	}
 	return DC_OK;
+}
+
+int dc_driver_energy_count(void)
+{
+	return DC_NTERMS;
+}
+
+const char *dc_driver_energy_name(int k)
+{
+	static const char *const name[DC_NTERMS] = {
+#define TERM_NAME(nm, title) #nm,
+		DC_TERMS(TERM_NAME)
+#undef TERM_NAME
+	};
+	return k >= 0 && k < DC_NTERMS ? name[k] : NULL;
 }
 
 const double *dc_driver_cones(const struct dc_driver *d, int *count)
