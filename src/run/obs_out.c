@@ -289,6 +289,20 @@ static int write_script(const struct dc_obs_out *o, const char *dir, enum figure
 		     cJSON_AddBoolToObject(c, "diverging", top->diverging) &&
 		     cJSON_AddBoolToObject(c, "per_panel", top->per_panel) &&
 		     cJSON_AddNumberToObject(c, "clip_pct", top->clip_pct);
+	if (ok && f == FIG_ENERGY) {
+		/* the energy curves: one per term of the list, its steps.csv
+		 * column and legend */
+		cJSON *terms = cJSON_AddArrayToObject(c, "terms");
+		ok = terms != NULL;
+		for (int t = 0; ok && t < DC_NTERMS; t++) {
+			char col[64];
+			snprintf(col, sizeof col, "E_%s", dc_term_registry[t]->name);
+			cJSON *e = cJSON_CreateObject();
+			ok = e && cJSON_AddItemToArray(terms, e) &&
+			     cJSON_AddStringToObject(e, "column", col) &&
+			     cJSON_AddStringToObject(e, "legend", dc_term_registry[t]->legend);
+		}
+	}
 	if (ok && f == FIG_SHEET3D)
 		ok = cJSON_AddNumberToObject(c, "ring_R", o->R_r) &&
 		     cJSON_AddNumberToObject(c, "clamp_R", o->sheet->p.R_c) &&

@@ -1,10 +1,12 @@
-# --- energy.py: stretching, bending and contact energy (log axis) ---
+# --- energy.py: the energy of each term (stretching, bending, ring contact, ...; log axis) ---
 steps = read_csv(here(CONFIG["dir"], "steps.csv"))
 fig, ax = plt.subplots(figsize=(10, 6), constrained_layout=True)
 eps = np.array(steps["eps"])
 top = 0
-for col, name, c in (("E_stretch", "stretching", "C0"), ("E_bend", "bending", "C3"),
-                     ("E_contact", "ring contact", "C2")):
+# one curve per energy term of the run (CONFIG["terms"]: steps.csv column, legend)
+colours = ["C0", "C3", "C2", "C1", "C4", "C5", "C6", "C7", "C8", "C9"]
+for k, term in enumerate(CONFIG["terms"]):
+    col, name, c = term["column"], term["legend"], colours[k % len(colours)]
     e = np.array(steps[col], dtype=float)
     e[e <= 0] = np.nan
     top = max(top, np.nanmax(e) if np.isfinite(e).any() else 0)
