@@ -16,6 +16,7 @@
 #include "dcone/sweep.h"
 
 #include "cli_stop.h"
+#include "cli_sweep.h"
 #include "cli_util.h"
 #include "commands.h"
 
@@ -55,13 +56,6 @@ static const char usage[] =
 	"Exit status: 0 every point done, 1 a point failed or did not converge (or the\n"
 	"sweep itself failed), 2 a bad command line, plan or directory, 130/143/129\n"
 	"interrupted by SIGINT/SIGTERM/SIGHUP (run the same command again to resume).\n";
-
-/* SIGINT, SIGTERM and SIGHUP: the sweep polls for them and stays single-threaded,
- * each forked point takes them in a thread of its own (child_start) and
- * stays silent (cli_stop.h says why). */
-static const char stop_msg[] =
-	"\ndcone sweep: stopping: the running points finish their step (again to stop at once)\n";
-
 
 struct sweep_opts {
 	const char *plan, *dir, *collect, *list;
@@ -164,79 +158,6 @@ static int parse_options(int argc, char **argv, struct sweep_opts *o, int *done)
 	return CLI_OK;
 }
 
-/* ---- progress ------------------------------------------------------------------ */
-
-struct ui {
-	int tty, quiet, shown;
-	double t0;
-	struct cli_stop *stop;
-};
-
-/* In a point's process: a thread for its signals (the sweep's own is not
- * in the fork).  Without one the point would not stop on SIGTERM: it ends
- * rather than run on unstoppable. */
-static void poll_signals(void *ctx)
-{
-	struct ui *u = ctx;
-	cli_stop_poll(u->stop);
-}
-
-static void child_start(void *ctx)
-{
-	struct ui *u = ctx;
-	if (cli_stop_start_in_child(u->stop, "sweep") != CLI_OK)
-		_exit(CLI_FAIL);
-}
-
-static void progress_clear(struct ui *u)
-{
-	if (u->shown) {
-		fputs("\r\033[K", stderr);
-		u->shown = 0;
-	}
-}
-
-static void on_progress(void *ctx, const struct dc_sweep_counts *c)
-{
-	struct ui *u = ctx;
-	char el[32];
-	if (u->quiet || !u->tty)
-		return;
-	cli_fmt_clock(dc_now_seconds() - u->t0, el, sizeof el);
-	int ended = c->done + c->noconv + c->failed;
-	fprintf(stderr, "\r\033[Ksweep: %d/%d points ended (%d failed, %d not converged), "
-	        "%d running  %s elapsed", ended, c->total, c->failed, c->noconv, c->running, el);
-	fflush(stderr);
-	u->shown = 1;
-}
-
-static void on_point_end(void *ctx, int k, const struct dc_point_result *res)
-{
-	struct ui *u = ctx;
-	char el[32];
-	if (res->status == DC_POINT_DONE && (u->quiet || u->tty))
-		return;
-	progress_clear(u);
-	cli_fmt_clock(dc_now_seconds() - u->t0, el, sizeof el);
-	if (res->status == DC_POINT_DONE)
-		fprintf(stderr, "dcone sweep: point %d done (%s elapsed)\n", k, el);
-	else
-		fprintf(stderr, "dcone sweep: point %d %s: %s\n", k, dc_point_status_name(res->status),
-		        res->message);
-}
-
-static void print_counts(const char *dir, const struct dc_sweep_counts *c)
-{
-	printf("points       %d: %d done, %d not converged, %d failed, %d pending\n", c->total,
-	       c->done, c->noconv, c->failed, c->pending);
-	printf("table        %s/sweep.csv\n", dir);
-}
-
-static int counts_status(const struct dc_sweep_counts *c)
-{
-	return c->done == c->total ? CLI_OK : CLI_FAIL;
-}
-
 /* ---- the modes -------------------------------------------------------------------- */
 
 static int do_list(const char *path)
@@ -285,7 +206,7 @@ static int do_collect(const char *dir)
 	dc_plan_free(&pl);
 	if (rc != DC_OK)
 		return cli_error("sweep", "%s", err);
-	print_counts(dir, &c);
+	cli_sweep_print_counts(dir, &c);
 	return CLI_OK;
 }
 
@@ -416,35 +337,10 @@ int cmd_sweep(int argc, char **argv)
 		free(o.sbatch);
 		return status;
 	}
-	struct cli_stop stop;
-	struct ui u = { isatty(STDERR_FILENO), o.quiet, 0, dc_now_seconds(), &stop };
+	struct cli_sweep_run r = { "sweep", "sweep", o.dir, o.jobs, o.retry, o.quiet, resumed };
 	struct dc_sweep_counts c;
-	struct dc_sweep_opts so = {
-		.jobs = o.jobs, .retry_failed = o.retry, .stop = &stop.sig,
-		.poll = poll_signals, .child_start = child_start, .progress = on_progress,
-		.point_end = on_point_end,
-		.ctx = &u,
-	};
-	if (resumed && !o.quiet)
-		fprintf(stderr, "dcone sweep: resuming the sweep in %s\n", o.dir);
-	status = cli_stop_block(&stop, "sweep", stop_msg);
-	if (status != CLI_OK) {
-		dc_plan_free(&pl);
-		free(o.sbatch);
-		return status;
-	}
-	rc = dc_sweep_run(&pl, absdir, &so, &c, err);
-	cli_stop_end(&stop);
-	progress_clear(&u);
+	status = cli_sweep_execute(&r, &pl, absdir, &c);
 	dc_plan_free(&pl);
 	free(o.sbatch);
-	if (rc == DC_EINTR) {
-		print_counts(o.dir, &c);
-		fprintf(stderr, "dcone sweep: interrupted; run the same command again to resume\n");
-		return cli_stop_status(&stop);
-	}
-	if (rc != DC_OK)
-		return cli_error("sweep", "%s", err);
-	print_counts(o.dir, &c);
-	return counts_status(&c);
+	return status;
 }

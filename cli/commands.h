@@ -26,6 +26,7 @@ void cmd_help_overview(FILE *out);
 int cmd_help(int argc, char **argv);
 int cmd_run(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_converge(int argc, char **argv);
 int cmd_fit(int argc, char **argv);
 int cmd_export_lammps(int argc, char **argv);
 int cmd_analyze(int argc, char **argv);

@@ -14,6 +14,7 @@ const struct dc_command dc_commands[] = {
 	{ "help", cmd_help, "Show the commands, or the options of one" },
 	{ "run", cmd_run, "Run the experiment: pull the sheet through the ring" },
 	{ "sweep", cmd_sweep, "Run a plan of many runs: in parallel, resumable, or as a SLURM job array" },
+	{ "converge", cmd_converge, "Run a case at a sequence of lattice spacings and extrapolate to q0 -> 0" },
 	{ "fit", cmd_fit, "Fit power laws with confidence intervals to a sweep's table" },
 	{ "export-lammps", cmd_export_lammps, "Write the experiment as a LAMMPS data file and input deck" },
 	{ "analyze", cmd_analyze, "Recompute the observables of a run or of LAMMPS dumps" },

@@ -13,7 +13,8 @@
 #include "plot/plot.h"
 
 extern const char dc_figscript_common[], dc_figscript_force[], dc_figscript_energy[],
-	dc_figscript_top[], dc_figscript_profiles[], dc_figscript_fit[], dc_figscript_sheet3d[];
+	dc_figscript_top[], dc_figscript_profiles[], dc_figscript_fit[], dc_figscript_sheet3d[],
+	dc_figscript_converge[];
 
 static const struct {
 	const char *kind, *text;
@@ -21,6 +22,7 @@ static const struct {
 	{ "force", dc_figscript_force },       { "energy", dc_figscript_energy },
 	{ "top", dc_figscript_top },           { "profiles", dc_figscript_profiles },
 	{ "fit", dc_figscript_fit },           { "sheet3d", dc_figscript_sheet3d },
+	{ "converge", dc_figscript_converge },
 };
 
 int dc_figscript_write(const char *path, const char *kind, const struct cJSON *config,

@@ -1055,3 +1055,87 @@ int dc_plot_fit(const char *path, const struct dc_plot_fit *f, char *err)
 	free(ly);
 	return fig_end(&fg, err);
 }
+
+/* ---- convergence in the lattice spacing ------------------------------------------ */
+
+int dc_plot_converge(const char *path, const struct dc_plot_conv *c, int nc, char *err)
+{
+	struct fig fg;
+	enum { NCURVE = 60 };
+	if (nc < 1) {
+		snprintf(err, DC_ERRLEN, "cannot draw %.300s: no observable to show", path);
+		return DC_EINVAL;
+	}
+	int rc = fig_begin(&fg, path, err);
+	if (rc != DC_OK)
+		return rc;
+	if (setjmp(pl_jump))
+		return fig_fail(&fg, err);
+	const int ncol = nc < 3 ? nc : 3, nrow = (nc + ncol - 1) / ncol;
+	const int pw = 540, ph = 430, top = 50, W = ncol * pw, H = top + nrow * ph;
+	fig_init(&fg, W, H);
+	pladv(0);
+	for (int j = 0; j < nc; j++) {
+		const struct dc_plot_conv *o = &c[j];
+		int has = isfinite(o->f0) && isfinite(o->p) && o->p > 0 && isfinite(o->q_fine);
+		double qmax = 0, lo, hi;
+		for (int k = 0; k < o->n; k++)
+			qmax = fmax(qmax, o->q0[k]);
+		range(o->n, o->value, &lo, &hi);
+		if (isfinite(o->f0)) {
+			double u = isfinite(o->u) ? o->u : 0;
+			lo = fmin(lo, o->f0 - u);
+			hi = fmax(hi, o->f0 + u);
+		}
+		double m = 0.1 * (hi - lo);
+		qmax = qmax > 0 ? qmax : 1;
+		struct axis xa = { -0.04 * qmax, 1.08 * qmax, 0 }, ya = { lo - m, hi + m, 0 };
+		int col = j % ncol, row = j / ncol;
+		double x0 = (col * pw + 100.0) / W, x1 = ((col + 1) * pw - 30.0) / W;
+		double y1 = 1.0 - (top + row * ph + 60.0) / H, y0 = 1.0 - (top + (row + 1) * ph - 80.0) / H;
+		plschr(0, 0.75);
+		plvpor(x0, x1, y0, y1);
+		frame(&xa, &ya, "q#d0#u [mm]", o->name);
+		char title[160];
+		if (isfinite(o->f0))
+			snprintf(title, sizeof title, "f#d0#u = %.4g \xc2\xb1 %.2g, p = %.3g", o->f0, o->u,
+			         o->p);
+		else
+			snprintf(title, sizeof title, "no extrapolation (%.100s)", o->flags ? o->flags : "");
+		plmtex("t", 2.6, 0.0, 0.0, o->name);
+		plmtex("t", 1.0, 0.0, 0.0, title);
+		if (has) {  /* f0 + (f_fine - f0) (q/q_fine)^p through the finest level */
+			PLFLT cx[NCURVE + 1], cy[NCURVE + 1];
+			for (int i = 0; i <= NCURVE; i++) {
+				cx[i] = xa.hi * i / NCURVE;   /* from q0 = 0 */
+				cy[i] = o->f0 + (o->f_fine - o->f0) * pow(cx[i] / o->q_fine, o->p);
+				cy[i] = fmin(fmax(cy[i], ya.lo), ya.hi);
+			}
+			plcol0(2);
+			plwidth(2);
+			plline(NCURVE + 1, cx, cy);
+			plwidth(1);
+		}
+		if (isfinite(o->f0)) {  /* the extrapolation at q0 = 0, with its quoted band */
+			PLFLT ex = 0, ey = o->f0, elo = o->f0 - (isfinite(o->u) ? o->u : 0),
+			      ehi = o->f0 + (isfinite(o->u) ? o->u : 0);
+			plcol0(2);
+			plerry(1, &ex, &elo, &ehi);
+			plssym(0, 1.4);
+			plpoin(1, &ex, &ey, 4);
+		}
+		plcol0(3);
+		plssym(0, 1.4);
+		for (int k = 0; k < o->n; k++)
+			if (isfinite(o->value[k])) {
+				PLFLT px = o->q0[k], py = o->value[k];
+				plpoin(1, &px, &py, 17);
+			}
+		plcol0(1);
+	}
+	plvpor(0, 1, 0, 1);
+	plschr(0, 0.8);
+	plmtex("t", -1.6, 0.5, 0.5, "convergence in the lattice spacing: the levels (dots), "
+	       "f#d0#u + C q#d0#u#up#d (line), f#d0#u with its uncertainty at q#d0#u = 0");
+	return fig_end(&fg, err);
+}

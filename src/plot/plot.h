@@ -94,6 +94,20 @@ struct dc_plot_fit {
 };
 int dc_plot_fit(const char *path, const struct dc_plot_fit *f, char *err);
 
+/* Convergence in the lattice spacing (dcone converge): one panel per
+ * observable, its levels' values against q0 (NAN: not shown), the
+ * extrapolation f0 + (f_fine - f0)(q0/q_fine)^p through the finest level
+ * used (when f0 and p > 0 are finite), and f0 -+ u at q0 = 0. */
+struct dc_plot_conv {
+	const char *name;             /* the observable, as in converge.csv */
+	int n;
+	const double *q0, *value;     /* n: the levels [mm] and their values */
+	double f0, p, u;              /* the extrapolated value, the order, the quoted uncertainty */
+	double q_fine, f_fine;        /* the finest level used */
+	const char *flags;            /* what the estimate flagged ("" or NULL: nothing) */
+};
+int dc_plot_converge(const char *path, const struct dc_plot_conv *c, int n, char *err);
+
 /* A page of w x h pixels drawn by draw(ctx) with PLplot calls (PLplot's
  * stream is set up, cmap0 as for the figures above; draw must not
  * allocate: a PLplot error jumps out of it and comes back as DC_EIO).

@@ -104,15 +104,6 @@ check "and reruns nothing" [ "$(stat -c %Y ref/p0000/steps.csv)" = "$before" ]
 check "and keeps the table" [ "$(table ref)" = "$(sed 's/,[^,]*$//' "$tmp/ref.csv")" ]
 
 # ---- interrupted: SIGTERM, then SIGKILL of the sweep itself ------------------------
-# wait_for COND: polls the shell condition for up to 60 s
-wait_for() {
-	local i
-	for ((i = 0; i < 6000; i++)); do
-		if eval "$1"; then return 0; fi
-		sleep 0.01
-	done
-	return 1
-}
 # point 0 (3 steps) has ended and point 1 (60 steps, so that it is still running when the restarted sweep is killed below) is midway
 midway='[ -f b/p0000/point.json ] && [ -f b/p0001/checkpoint.bin ] && [ ! -f b/p0001/point.json ]'
 

@@ -131,6 +131,7 @@
 
 #include <cmocka.h>
 
+#include "fit/converge.h"
 #include "solve/minimize.h"
 #include "testutil.h"
 
@@ -325,6 +326,65 @@ static void test_kirchhoff_a41(void **state)
 	kirchhoff(40.0 * Q0);
 }
 
+/* ---- the order of convergence, through dcone converge's estimator ------------ */
+
+/* delta / delta_K(r_f): the centre deflection of the plate whose free
+ * particles lie within r_f (in q0), against Kirchhoff's at the radius r_f
+ * itself, under a load giving delta_K = 0.03 h. */
+static double kirchhoff_ratio(double r_f)
+{
+	struct plate p;
+	plate_build(&p, r_f, H_PLATE);
+	const double pi = acos(-1.0), h = H_PLATE;
+	const double B = 3.0 * E_MOD * h * h * h / 32.0;
+	const double F = 16.0 * pi * B * 0.03 * h / (r_f * r_f);
+	struct dc_min_result r;
+	double *x = solve_newton(&p, F, 1e-6 * F, &r);
+	const double ratio = x[3 * p.s.centre + 2] / (F * r_f * r_f / (16.0 * pi * B));
+	free(x);
+	plate_free(&p);
+	return ratio;
+}
+
+/* The plate at a fixed physical radius R = r_f with q0 = R/r_f refined,
+ * r_f = 10, 10 sqrt 2, ..., 40 (a constant ratio sqrt 2), through the
+ * estimator of dcone converge (fit/converge.h).  Theory gives order 1: the
+ * interior equations are second-order differences (exact on cubics, see
+ * above), but the clamp sits c_K q0 = 0.815 q0 beyond the free particles'
+ * edge, so delta/delta_K(R) = (a_K/R)^2 = 1 + 2 c q0/R + O(q0^2), and the
+ * ragged edge moves a_free by a fraction of q0 from one r_f to the next
+ * (scatter at the same order, which makes the observed order wander about
+ * 1).  Asserted: the observed order within [0.5, 2], no flag, and both
+ * bands hold the continuum value 1: Roache's f_fine -+ GCI and the quoted
+ * f0 -+ u.  (Measured: 1.209, 1.137, 1.089, 1.062, 1.042; p = 0.85,
+ * f0 = 0.982 -+ 0.074.)  The sanitizer build takes the three coarsest
+ * (p = 1.14, f0 = 0.989 -+ 0.125). */
+static void test_kirchhoff_order(void **state)
+{
+	(void)state;
+	const int n = REDUCED ? 3 : 5;
+	double q[5], f[5];
+	for (int k = 0; k < n; k++) {
+		double rf = 10.0 * pow(sqrt(2.0), k);
+		q[k] = 1.0 / rf;
+		f[k] = kirchhoff_ratio(rf);
+		printf("# order: R = %.3f q0: delta/delta_K(R) = %.6f\n", rf, f[k]);
+	}
+	struct dc_conv_opts o = dc_conv_opts_default();
+	struct dc_conv c;
+	char err[DC_ERRLEN];
+	assert_int_equal(dc_conv_estimate(n, q, f, &o, &c, err), DC_OK);
+	printf("# order: %d levels: p = %.4f, f0 = %.6f, GCI %.4g, spread %.4g, u %.4g\n", n, c.p,
+	       c.f0, c.gci, c.spread, c.u);
+	if (c.flags != 0)
+		fail_msg("the plate's convergence is flagged: %s", c.message);
+	if (!(c.p >= 0.5 && c.p <= 2.0))
+		fail_msg("observed order %.4f, theory 1 (the clamp's offset)", c.p);
+	if (!(fabs(c.f_fine - 1.0) <= c.gci) || !(fabs(c.f0 - 1.0) <= c.u))
+		fail_msg("the bands miss Kirchhoff's 1: finest %.6f -+ GCI %.4g, f0 = %.6f -+ %.4g",
+		         c.f_fine, c.gci, c.f0, c.u);
+}
+
 /* ---- large load: the membrane limit ---------------------------------------- */
 
 struct memb_result {
@@ -475,6 +535,7 @@ int main(void)
 		cmocka_unit_test(test_kirchhoff_a11),
 		cmocka_unit_test(test_kirchhoff_a21),
 		cmocka_unit_test(test_kirchhoff_a41),
+		cmocka_unit_test(test_kirchhoff_order),
 		cmocka_unit_test(test_membrane),
 		cmocka_unit_test(test_fire_kirchhoff),
 		cmocka_unit_test(test_fire_membrane),

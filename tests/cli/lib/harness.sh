@@ -6,6 +6,7 @@
 #   run ARGS...                   dcone run: stdout in $out, stderr in $err, status in $status
 #   sweep ARGS...                 dcone sweep, the same way
 #   physics FILE                  steps.csv without its last column (the wall time)
+#   wait_for COND                 polls the shell condition COND for up to 60 s
 # KEEP_TMP=1 keeps the scratch directory (for a look after a failure).
 : "${DCONE_BIN:?DCONE_BIN must name the dcone program}"
 case $DCONE_BIN in /*) ;; *) DCONE_BIN=$PWD/$DCONE_BIN ;; esac
@@ -49,3 +50,12 @@ sweep() {
 }
 
 physics() { sed 's/,[^,]*$//' "$1"; }
+
+wait_for() {
+	local i
+	for ((i = 0; i < 6000; i++)); do
+		if eval "$1"; then return 0; fi
+		sleep 0.01
+	done
+	return 1
+}
