@@ -124,8 +124,8 @@ int dc_conv_estimate(int n, const double *q, const double *f, const struct dc_co
 	r->n = n;
 	r->fine = -1;
 	r->p = r->f0 = r->f_fine = r->gci = r->spread = r->u = NAN;
-	if (n < 1) {
-		snprintf(err, DC_ERRLEN, "no level to estimate from");
+	if (n < 1 || n > DC_CONV_MAX_LEVELS) {
+		snprintf(err, DC_ERRLEN, "%d levels: the estimate takes 1 to %d", n, DC_CONV_MAX_LEVELS);
 		return DC_EINVAL;
 	}
 	for (int i = 0; i < n; i++) {
@@ -143,14 +143,14 @@ int dc_conv_estimate(int n, const double *q, const double *f, const struct dc_co
 	}
 	/* the finite levels, fine to coarse */
 	double qq[3], ff[3];
-	int idx[64], m = 0;
+	int idx[DC_CONV_MAX_LEVELS], m = 0;
 	for (int i = n - 1; i >= 0; i--) {
 		if (!isfinite(f[i])) {
 			if (!(r->flags & DC_CONV_MISSING))
 				snprintf(r->message, DC_ERRLEN, "no value at q =");
 			r->flags |= DC_CONV_MISSING;
 			append(r->message, " %g", q[i]);
-		} else if (m < 64) {
+		} else {
 			idx[m++] = i;
 		}
 	}

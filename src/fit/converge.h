@@ -73,11 +73,14 @@ struct dc_conv {
 	char message[DC_ERRLEN];  /* what the flags mean here, with the values ("" if none) */
 };
 
-/* Estimates f0 from n levels (q[i] strictly decreasing, > 0, finite; f[i]
- * any double: a non-finite one is a missing level).  DC_EINVAL (err says
- * why) only for q that are not strictly decreasing positive numbers or
- * options out of range; every property of the data (too few levels,
- * oscillation, an order out of range, ...) is DC_OK with flags and message. */
+enum { DC_CONV_MAX_LEVELS = 64 };
+
+/* Estimates f0 from n levels (1 <= n <= DC_CONV_MAX_LEVELS; q[i] strictly
+ * decreasing, > 0, finite; f[i] any double: a non-finite one is a missing
+ * level).  DC_EINVAL (err says why) only for another n, q that are not
+ * strictly decreasing positive numbers, or options out of range; every
+ * property of the data (too few levels, oscillation, an order out of
+ * range, ...) is DC_OK with flags and message. */
 int dc_conv_estimate(int n, const double *q, const double *f, const struct dc_conv_opts *o,
                      struct dc_conv *r, char *err);
 
