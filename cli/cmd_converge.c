@@ -36,7 +36,8 @@ static const char usage[] =
 	"Then extrapolates each observable to q0 -> 0 (Richardson, the order observed from\n"
 	"the three finest levels; Roache's grid convergence index; docs/convergence.md)\n"
 	"and writes DIR/converge.csv, converge.json, converge.png and converge.py, and a\n"
-	"table on stdout.  Run again with the same arguments, it resumes.\n"
+	"table on stdout.  Run again with the same arguments, it resumes; with finer\n"
+	"levels after the others in LIST, it adds them and keeps the levels it has.\n"
 	"\n"
 	"  --q0 LIST             the spacings, coarse to fine: mm, or multiples of h\n"
 	"                        (\"10h,7h,5h,3.5h\"); at least 3 for an observed order\n"
@@ -269,6 +270,15 @@ int cmd_converge(int argc, char **argv)
 		dc_plan_free(&pl);
 		return status;
 	}
+	/* finer levels after those of an existing DIR: added, the others kept */
+	int extended = 0;
+	if (dc_io_dir_has_entries(o.dir) == 1 &&
+	    (rc = dc_sweep_extend(&pl, o.dir, &extended, err)) != DC_OK) {
+		dc_plan_free(&pl);
+		return cli_error("converge", "%s", err);
+	}
+	if (extended && !o.quiet)
+		fprintf(stderr, "dcone converge: adding levels to %s (its levels are kept)\n", o.dir);
 	rc = dc_sweep_prepare(&pl, o.dir, &resumed, err);
 	dc_plan_free(&pl);
 	if (rc != DC_OK)

@@ -153,6 +153,15 @@ int dc_sweep_run_point(const struct dc_plan *pl, const char *dir, int k, int ret
  * DC_EEXIST.  A DIR with a control character: DC_EINVAL. */
 int dc_sweep_prepare(const struct dc_plan *pl, const char *dir, int *resumed, char *err);
 
+/* Points added to the sweep in DIR: if pl has every point of DIR's plan,
+ * with the same parameters in the same order (dc_params_fingerprint), and
+ * more after them, DIR/points.csv and then DIR/plan.ini become pl's, under
+ * DIR/sweep.lock, and *extended = 1 (the ended points stay as they are;
+ * dc_sweep_run runs the new ones).  Else nothing is written and *extended
+ * = 0 (a DIR without a plan, or another plan: dc_sweep_prepare says why).
+ * A process already running the sweep in DIR goes on with the old points. */
+int dc_sweep_extend(const struct dc_plan *pl, const char *dir, int *extended, char *err);
+
 /* The plan of the sweep in DIR (DIR/plan.ini); its path is then
  * "plan.ini", so that the sources of the points' values (in their case.ini
  * and messages) do not depend on where DIR is. */

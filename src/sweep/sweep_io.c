@@ -298,6 +298,19 @@ static int foreign_entries(const char *dir)
 	return found;
 }
 
+/* DIR/points.csv, then DIR/plan.ini (path): a plan.ini means a prepared
+ * sweep.  Under DIR/sweep.lock. */
+static int write_plan(const struct dc_plan *pl, const char *dir, const char *path, char *err)
+{
+	char points[4200];
+	int rc = sweep_file(points, sizeof points, dir, "points.csv", err);
+	if (rc == DC_OK)
+		rc = dc_atomic_write(points, write_points, (void *)pl, err);
+	if (rc == DC_OK)
+		rc = dc_atomic_write(path, write_bytes, (void *)pl, err);
+	return rc;
+}
+
 int dc_sweep_prepare(const struct dc_plan *pl, const char *dir, int *resumed, char *err)
 {
 	char path[4200], lock[4200];
@@ -350,13 +363,57 @@ int dc_sweep_prepare(const struct dc_plan *pl, const char *dir, int *resumed, ch
 			rc = DC_EEXIST;
 		}
 	}
-	if (rc == DC_OK && !*resumed) {
-		char points[4200];
-		rc = sweep_file(points, sizeof points, dir, "points.csv", err);
-		if (rc == DC_OK)
-			rc = dc_atomic_write(points, write_points, (void *)pl, err);
-		if (rc == DC_OK)
-			rc = dc_atomic_write(path, write_bytes, (void *)pl, err);
+	if (rc == DC_OK && !*resumed)
+		rc = write_plan(pl, dir, path, err);
+	if (fd >= 0)
+		close(fd);
+	return rc;
+}
+
+/* 1 if point k has the same parameters in plans a and b (their
+ * fingerprints), 0 if not, -1 with err if one cannot be made. */
+static int same_point(const struct dc_plan *a, const struct dc_plan *b, int k, char *err)
+{
+	struct dc_params pa, pb;
+	char fa[DC_PARAMS_FINGERPRINT_LEN], fb[DC_PARAMS_FINGERPRINT_LEN];
+	if (dc_plan_point(a, k, &pa, NULL, err) != DC_OK || dc_plan_point(b, k, &pb, NULL, err) != DC_OK ||
+	    dc_params_fingerprint(&pa, fa, sizeof fa) != DC_OK ||
+	    dc_params_fingerprint(&pb, fb, sizeof fb) != DC_OK)
+		return -1;
+	return strcmp(fa, fb) == 0;
+}
+
+int dc_sweep_extend(const struct dc_plan *pl, const char *dir, int *extended, char *err)
+{
+	char path[4200], msg[DC_ERRLEN];
+	struct dc_plan old;
+	int fd = -1;
+
+	*extended = 0;
+	int rc = sweep_file(path, sizeof path, dir, "plan.ini", err);
+	if (rc != DC_OK)
+		return rc;
+	struct stat sb;
+	if (stat(path, &sb) != 0)
+		return DC_OK;           /* no plan to extend (nor a lock to write) */
+	rc = dc_dirlock_take(dir, "sweep.lock", DC_LOCK_WAIT, NULL, &fd, err);
+	if (rc != DC_OK)
+		return rc;
+	if (dc_plan_load(&old, path, msg) != DC_OK) {
+		if (fd >= 0)
+			close(fd);
+		return DC_OK;           /* no plan to extend: dc_sweep_prepare says why */
+	}
+	int prefix = old.npoints < pl->npoints;
+	for (int k = 0; prefix > 0 && k < old.npoints; k++)
+		prefix = same_point(pl, &old, k, msg);
+	dc_plan_free(&old);
+	if (prefix < 0) {
+		snprintf(err, DC_ERRLEN, "cannot compare with the plan in %.200s: %.250s", dir, msg);
+		rc = DC_EINVAL;
+	} else if (prefix) {
+		rc = write_plan(pl, dir, path, err);
+		*extended = rc == DC_OK;
 	}
 	if (fd >= 0)
 		close(fd);

@@ -12,7 +12,8 @@
 # the lattice's reach rule, q0 given as a parameter and levels out of order
 # are refused before anything is written.  Other levels on the same
 # directory are refused without --force and start afresh with it (a
-# directory dcone converge did not write is never cleared); an
+# directory dcone converge did not write is never cleared); a finer level
+# after the others is added without running them again; an
 # interruption by SIGINT resumes to the same converge.csv.  converge.py
 # redraws the figure.
 # Run by ctest with DCONE_BIN set; by hand:
@@ -160,6 +161,21 @@ check "with the new levels" grep -q '^q0 = 0.6, 0.45$' forced/plan.ini
 check "and no third level" [ ! -e forced/p0002 ]
 check "two levels with an assumed order: flagged" grep -q '^force_at_0.05,extrapolated,.*"assumed-order"$' forced/converge.csv
 rm -rf forced
+
+# ---- a finer level added: the others kept -------------------------------------------
+cp -r ref ext
+sum=$(md5sum ext/p000[012]/steps.csv)
+conv "${base[@]}" --q0 "$levels,0.253125" --force-at 0.05,0.055 -o ext
+check "a finer level after the others: exit 0 ($err)" [ "$status" -eq 0 ]
+check "it says so: $err" grep -q '^dcone converge: adding levels to ext (its levels are kept)$' "$tmp/err"
+check "the three levels were not run again" [ "$(md5sum ext/p000[012]/steps.csv)" = "$sum" ]
+check "the fourth is" [ "$(wc -l <ext/p0003/steps.csv)" -eq 12 ]
+check "converge.csv: 6 observables x 5 rows" [ "$(wc -l <ext/converge.csv)" -eq 31 ]
+check "four levels: the subsets' spread is reported" python3 -c '
+import json, math, sys
+o = {x["name"]: x for x in json.load(open("ext/converge.json"))["observables"]}["force_at_0.05"]
+sys.exit(0 if o["subsets"] >= 2 and isinstance(o["spread"], float) and o["u"] == max(o["gci"], o["spread"]) else 1)'
+rm -rf ext
 
 # ---- SIGINT, then resume -----------------------------------------------------------
 "$DCONE_BIN" converge "${base[@]}" --q0 "$levels" --force-at 0.05,0.055 -o b -q >"$tmp/out" 2>"$tmp/err" &
