@@ -146,6 +146,8 @@ add_executable(dcone_cli ${DCONE_CLI_SRC})
 set_target_properties(dcone_cli PROPERTIES OUTPUT_NAME dcone)
 target_compile_options(dcone_cli PRIVATE ${DCONE_WARN})
 target_link_libraries(dcone_cli PRIVATE dcone Threads::Threads)
+# the library's internal headers (src/<folder>/<name>.h) too
+target_include_directories(dcone_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # The manual pages and the bash completion are written by the program from
 # the tables its -h texts come from (cli/cli_doc.c), so they cannot drift.

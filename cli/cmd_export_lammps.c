@@ -14,6 +14,7 @@
 #include "dcone/io.h"
 #include "dcone/lammps.h"
 #include "dcone/params.h"
+#include "sheet/setup.h"
 
 #include "cli_params.h"
 #include "cli_util.h"
@@ -220,7 +221,7 @@ int cmd_export_lammps(int argc, char **argv)
 	struct export_opts o = { 0 };
 	struct dc_params p;
 	struct dc_params_prov *prov;
-	struct dc_experiment *ex = NULL;
+	struct dc_setup su = { 0 };
 	struct dc_lammps_derived dv;
 	char err[DC_ERRLEN], path[4200];
 	int done, status, rc;
@@ -236,13 +237,13 @@ int cmd_export_lammps(int argc, char **argv)
 		free(prov);
 		return rc == DC_EINVAL ? cli_usage_error(cmd, "%s", err) : cli_error(cmd, "%s", err);
 	}
-	rc = dc_experiment_create(&ex, &p, err);
+	rc = dc_setup_build(&su, &p, err);
 	if (rc != DC_OK) {
 		free(prov);
 		return rc == DC_EINVAL ? cli_usage_error(cmd, "%s", err) : cli_error(cmd, "%s", err);
 	}
 	/* the options' own checks, before anything is written */
-	rc = dc_lammps_derive(&p, dc_experiment_sheet(ex), dc_experiment_ring(ex), &o.lo, &dv,
+	rc = dc_lammps_derive(&p, &su.sheet, &su.ring, &o.lo, &dv,
 	                      err);
 	if (rc != DC_OK) {
 		status = cli_usage_error(cmd, "%s", err);
@@ -250,7 +251,7 @@ int cmd_export_lammps(int argc, char **argv)
 	}
 	rc = prepare_dir(&o, err);
 	if (rc == DC_OK)
-		rc = dc_lammps_export(o.dir, ex, &o.lo, err);
+		rc = dc_lammps_export(o.dir, &su, &o.lo, err);
 	snprintf(path, sizeof path, "%s/case.ini", o.dir);
 	if (rc == DC_OK)
 		rc = dc_params_write_ini(path, &p, prov, err);
@@ -258,7 +259,7 @@ int cmd_export_lammps(int argc, char **argv)
 		status = rc == DC_EEXIST ? cli_usage_error(cmd, "%s", err) : cli_error(cmd, "%s", err);
 		goto out;
 	}
-	const struct dc_sheet *s = dc_experiment_sheet(ex);
+	const struct dc_sheet *s = &su.sheet;
 	printf("wrote %s/{%s,%s,case.ini}: %d atoms, %d bonds, %d angles, %d clamped\n", o.dir,
 	       dc_lammps_data_file, dc_lammps_deck_file, s->n, s->bonds.n, s->trip.n,
 	       s->n_clamped);
@@ -268,7 +269,7 @@ int cmd_export_lammps(int argc, char **argv)
 	       dc_lammps_deck_file);
 	status = CLI_OK;
 out:
-	dc_experiment_destroy(ex);
+	dc_setup_free(&su);
 	free(prov);
 	return status;
 }

@@ -12,6 +12,7 @@
 #include "dcone/experiment.h"
 #include "dcone/io.h"
 #include "dcone/params.h"
+#include "sheet/setup.h"
 
 #include "cli_util.h"
 #include "commands.h"
@@ -94,7 +95,7 @@ int cmd_plot(int argc, char **argv)
 		return cli_usage_error("plot", "%s", err);
 
 	struct dc_params p;
-	struct dc_experiment *ex = NULL;
+	struct dc_setup su = { 0 };
 	struct dc_obs_out o;
 	struct dc_step *rows = NULL;
 	int nrows = 0, ready = 0;
@@ -104,9 +105,9 @@ int cmd_plot(int argc, char **argv)
 	if (rc == DC_OK)
 		rc = dc_params_resolve(&p, NULL, err);
 	if (rc == DC_OK)
-		rc = dc_experiment_create(&ex, &p, err);
+		rc = dc_setup_build(&su, &p, err);
 	if (rc == DC_OK)
-		rc = dc_obs_out_init(&o, ex, 1, err);
+		rc = dc_obs_out_init(&o, &su, 1, err);
 	ready = rc == DC_OK;
 	if (ready) {
 		o.fig_format = (enum dc_plot_format)format;
@@ -125,7 +126,7 @@ int cmd_plot(int argc, char **argv)
 			    access(path, F_OK) == 0)
 				avail[na++] = rows[k].step;
 		}
-		const struct dc_sheet *sh = dc_experiment_sheet(ex);
+		const struct dc_sheet *sh = &su.sheet;
 		struct plot_ctx P = { run, sh->n, dc_dump_coord_max(sh->p.R_p) };
 		rc = avail ? dc_obs_out_write_figures(&o, dir, rows, nrows, avail, na, positions, &P, err)
 		           : DC_ENOMEM;
@@ -136,7 +137,7 @@ int cmd_plot(int argc, char **argv)
 	free(rows);
 	if (ready)
 		dc_obs_out_free(&o);
-	dc_experiment_destroy(ex);
+	dc_setup_free(&su);
 	if (lock_fd >= 0)
 		close(lock_fd);
 	if (rc != DC_OK)

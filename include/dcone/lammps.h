@@ -93,10 +93,11 @@ int dc_lammps_write_deck(const char *path, const struct dc_params *p,
 extern const char dc_lammps_data_file[];  /* "data.dcone" */
 extern const char dc_lammps_deck_file[];  /* "in.dcone" */
 
-/* Writes DIR/data.dcone (the experiment's initial positions: the flat
- * sheet, offset from the ring axis) and DIR/in.dcone for experiment ex.
- * DIR must exist. */
-int dc_lammps_export(const char *dir, const struct dc_experiment *ex,
+/* Writes DIR/data.dcone (the set-up's initial positions: the flat sheet,
+ * offset from the ring axis) and DIR/in.dcone for set-up su
+ * (src/sheet/setup.h).  DIR must exist. */
+struct dc_setup;
+int dc_lammps_export(const char *dir, const struct dc_setup *su,
                      const struct dc_lammps_opts *o, char *err);
 
 #endif /* DCONE_LAMMPS_H */

@@ -9,6 +9,7 @@
 #include "dcone/observe.h"
 
 struct dc_provenance;
+struct dc_setup;
 
 struct dc_obs_out {
 	const struct dc_sheet *sheet;
@@ -29,9 +30,10 @@ struct dc_obs_out {
 	                                the top views) */
 };
 
-/* For the sheet and ring of ex (which must outlive o), the cones read with
- * its parameters' cone_touch and cone_angle; cap: steps of the series. */
-int dc_obs_out_init(struct dc_obs_out *o, const struct dc_experiment *ex, int cap, char *err);
+/* For the sheet and ring of set-up su (src/sheet/setup.h, which must
+ * outlive o), the cones read with its parameters' cone_touch and
+ * cone_angle; cap: steps of the series. */
+int dc_obs_out_init(struct dc_obs_out *o, const struct dc_setup *su, int cap, char *err);
 void dc_obs_out_free(struct dc_obs_out *o);
 
 /* Observes positions x of a step and appends them to the series. */

@@ -11,6 +11,7 @@
 #include "dcone/io.h"
 #include "dcone/lammps.h"
 #include "dcone/params.h"
+#include "sheet/setup.h"
 
 const char dc_lammps_data_file[] = "data.dcone";
 const char dc_lammps_deck_file[] = "in.dcone";
@@ -495,12 +496,12 @@ int dc_lammps_write_deck(const char *path, const struct dc_params *p,
 	return dc_atomic_write(path, write_deck, &c, err);
 }
 
-int dc_lammps_export(const char *dir, const struct dc_experiment *ex,
+int dc_lammps_export(const char *dir, const struct dc_setup *su,
                      const struct dc_lammps_opts *o, char *err)
 {
-	const struct dc_params *p = dc_experiment_params(ex);
-	const struct dc_sheet *s = dc_experiment_sheet(ex);
-	const struct dc_ring *ring = dc_experiment_ring(ex);
+	const struct dc_params *p = &su->p;
+	const struct dc_sheet *s = &su->sheet;
+	const struct dc_ring *ring = &su->ring;
 	struct dc_lammps_opts oo = *o;
 	struct dc_lammps_derived dv;
 	char path[4096];
@@ -515,7 +516,7 @@ int dc_lammps_export(const char *dir, const struct dc_experiment *ex,
 		snprintf(err, DC_ERRLEN, "directory name too long: %.300s", dir);
 		return DC_EINVAL;
 	}
-	rc = dc_lammps_write_data(path, s, dc_experiment_positions(ex), dv.mass, dv.box, err);
+	rc = dc_lammps_write_data(path, s, su->x, dv.mass, dv.box, err);
 	if (rc != DC_OK)
 		return rc;
 	snprintf(path, sizeof path, "%s/%s", dir, dc_lammps_deck_file);

@@ -32,6 +32,7 @@
 #include "dcone/movie.h"
 #include "dcone/obs_out.h"
 #include "dcone/plot3d.h"
+#include "sheet/setup.h"
 #include "dcone/rundir.h"
 
 extern char **environ;
@@ -228,7 +229,8 @@ static int commit(const char *tmp, const char *path, int force, char *err)
 
 struct movie {
 	const struct dc_movie_opts *o;
-	struct dc_experiment *ex;
+	struct dc_setup su;
+	int su_ready;
 	struct dc_obs_out obs;
 	int obs_ready;
 	struct dc_step *rows;
@@ -258,7 +260,7 @@ static const double *frame_field(struct movie *M, const double *x)
 
 static int read_frame(struct movie *M, int f, char *err)
 {
-	const struct dc_sheet *s = dc_experiment_sheet(M->ex);
+	const struct dc_sheet *s = &M->su.sheet;
 	return dc_snapshot_read(M->o->dir, M->rows[M->frame_row[f]].step, s->n,
 	                        dc_dump_coord_max(s->p.R_p), M->x, err);
 }
@@ -286,7 +288,7 @@ static double abs_quantile(int n, const double *c, double *work)
  * every frame shares. */
 static int scan_frames(struct movie *M, char *err)
 {
-	const int n = dc_experiment_sheet(M->ex)->n;
+	const int n = M->su.sheet.n;
 	const int stress = M->o->field == DC_MOVIE_FIELD_S_PP;
 	double smax = 0;
 	dc_scene_box_init(&M->scene, M->box);
@@ -337,9 +339,10 @@ static int movie_open(struct movie *M, char *err)
 	struct dc_params p;
 	int rc = dc_rundir_load_params(o->dir, &p, NULL, err);
 	if (rc == DC_OK)
-		rc = dc_experiment_create(&M->ex, &p, err);
+		rc = dc_setup_build(&M->su, &p, err);
+	M->su_ready = rc == DC_OK;
 	if (rc == DC_OK)
-		rc = dc_obs_out_init(&M->obs, M->ex, 1, err);
+		rc = dc_obs_out_init(&M->obs, &M->su, 1, err);
 	if (rc != DC_OK)
 		return rc;
 	M->obs_ready = 1;
@@ -350,7 +353,7 @@ static int movie_open(struct movie *M, char *err)
 	}
 	if (rc != DC_OK)
 		return rc;
-	const struct dc_sheet *s = dc_experiment_sheet(M->ex);
+	const struct dc_sheet *s = &M->su.sheet;
 	const size_t n = (size_t)s->n, nr = (size_t)(M->nrows > 0 ? M->nrows : 1);
 	M->frame_row = malloc(nr * sizeof *M->frame_row);
 	M->x = malloc(3 * n * sizeof *M->x);
@@ -398,7 +401,8 @@ static void movie_close(struct movie *M)
 		dc_scene_free(&M->scene);
 	if (M->obs_ready)
 		dc_obs_out_free(&M->obs);
-	dc_experiment_destroy(M->ex);
+	if (M->su_ready)
+		dc_setup_free(&M->su);
 	free(M->rows);
 	free(M->ev);
 	free(M->frame_row);

@@ -11,6 +11,7 @@
 
 #include "dcone/obs_out.h"
 #include "dcone/plot3d.h"
+#include "sheet/setup.h"
 
 enum { NRAY = 12 };
 
@@ -46,11 +47,11 @@ static void figure_path(char *path, size_t len, const char *dir, const struct dc
 	         dc_plot_format_name(o->fig_format));
 }
 
-int dc_obs_out_init(struct dc_obs_out *o, const struct dc_experiment *ex, int cap, char *err)
+int dc_obs_out_init(struct dc_obs_out *o, const struct dc_setup *su, int cap, char *err)
 {
-	const struct dc_sheet *s = dc_experiment_sheet(ex);
-	const struct dc_ring *ring = dc_experiment_ring(ex);
-	const struct dc_params *p = dc_experiment_params(ex);
+	const struct dc_sheet *s = &su->sheet;
+	const struct dc_ring *ring = &su->ring;
+	const struct dc_params *p = &su->p;
 	const struct dc_observe_opts oo = { p->cone_touch, p->cone_angle };
 	memset(o, 0, sizeof *o);
 	o->sheet = s;

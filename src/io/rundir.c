@@ -19,6 +19,7 @@
 #include "dcone/params.h"
 #include "dcone/provenance.h"
 #include "dcone/rundir.h"
+#include "protocol/protocol.h"
 
 /* The files a run writes, relative to DIR: paths are built from this list
  * and mode FORCE clears exactly these (and the numbered files below). */
@@ -829,7 +830,7 @@ static int alloc_run(struct dc_rundir *r, const struct dc_checkpoint *ck, char *
 	                  : DC_OK;
 	if (rc != DC_OK)
 		return rc;
-	rc = dc_obs_out_init(&r->obs, r->ex, dc_experiment_last_step(&r->p) + 1, err);
+	rc = dc_obs_out_init(&r->obs, dc_experiment_setup(r->ex), dc_experiment_last_step(&r->p) + 1, err);
 	if (rc == DC_ENOMEM) {
 		char what[DC_ERRLEN], why[DC_ERRLEN];
 		steps_need(r, what, sizeof what);

@@ -43,6 +43,7 @@
 #include "dcone/io.h"
 #include "dcone/lammps.h"
 #include "dcone/params.h"
+#include "protocol/protocol.h"
 
 #include "testutil.h"
 
@@ -458,7 +459,7 @@ static struct dc_experiment *export_small(const char *dir, int law, double ramp,
 	struct dc_lammps_opts lo;
 	dc_lammps_opts_defaults(&lo);
 	lo.pull_speed = 1.0;
-	if (dc_lammps_export(dir, ex, &lo, err) != DC_OK)
+	if (dc_lammps_export(dir, dc_experiment_setup(ex), &lo, err) != DC_OK)
 		fail_msg("%s", err);
 	return ex;
 }

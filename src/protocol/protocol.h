@@ -1,0 +1,66 @@
+/* A load protocol: how an experiment goes from one row of steps.csv to the
+ * next.  The experiment (src/solve/experiment.c, the dc_experiment_* API)
+ * owns the set-up, the model and the path (the last two rows' positions
+ * and loads, which a checkpoint holds); a protocol computes step k from
+ * them and keeps what else it needs (solver workspaces, velocities).  One
+ * implementation per file (src/protocol/NAME.c), each an ops table listed
+ * once in src/protocol/registry.c under the name the parameter `protocol`
+ * gives it. */
+#ifndef DCONE_PROTOCOL_H
+#define DCONE_PROTOCOL_H
+
+#include "dcone/experiment.h"
+#include "sheet/setup.h"
+
+/* The last two rows of the run: the state every protocol extrapolates,
+ * integrates or restarts from. */
+struct dc_path {
+	double *x, *x_prev;           /* 3n each */
+	double d, d_prev;             /* the loads of x and x_prev [mm] */
+};
+
+/* What a protocol works on, owned by the experiment. */
+struct dc_protocol_env {
+	const struct dc_setup *su;
+	struct dc_model *model;       /* su's sheet, ring and support */
+	struct dc_path *path;
+};
+
+struct dc_protocol_ops {
+	const char *name;
+	/* Its own state for env (kept by the protocol for its lifetime). */
+	int (*create)(void **state, const struct dc_protocol_env *env, char *err);
+	void (*destroy)(void *state);
+	/* Computes step k of the schedule (src/protocol/schedule.c) into
+	 * *row and advances the path.  DC_OK also when a step did not
+	 * converge (row->converged = 0). */
+	int (*next)(void *state, int k, struct dc_step *row, char *err);
+	/* Computes step k at a load d chosen by the caller
+	 * (dc_experiment_step_to), or says why the protocol cannot. */
+	int (*step_to)(void *state, int k, double d, struct dc_step *row, char *err);
+	/* The checkpoint's state beyond the path (v, f, md_step), NULL: none.
+	 * set_state takes what get_state gave. */
+	void (*get_state)(const void *state, struct dc_exp_state *s);
+	int (*set_state)(void *state, const struct dc_exp_state *s, char *err);
+	/* The Newton workspace, NULL: none. */
+	const struct dc_newton *(*newton)(const void *state);
+};
+
+/* The protocol called name, or NULL with a message naming the known ones. */
+const struct dc_protocol_ops *dc_protocol_find(const char *name, char *err);
+/* The protocol p->protocol names (its name in the parameter table). */
+const struct dc_protocol_ops *dc_protocol_of(const struct dc_params *p, char *err);
+
+/* A row's energies, contacts and penetration from the model's e. */
+void dc_step_energies(struct dc_step *st, const struct dc_energy *e);
+
+/* The experiment's set-up (the sheet, ring and support it was built on). */
+const struct dc_setup *dc_experiment_setup(const struct dc_experiment *ex);
+
+/* The load schedule's increment of one grid step, eps_max / steps
+ * (R_r - R_c) [mm]. */
+double dc_schedule_increment(const struct dc_params *p);
+/* The confinement eps of load d [mm]: d / (R_r - R_c). */
+double dc_schedule_eps(const struct dc_params *p, double d);
+
+#endif /* DCONE_PROTOCOL_H */

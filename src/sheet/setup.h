@@ -1,0 +1,41 @@
+/* The set-up of an experiment, built from resolved parameters without a
+ * solver: the sheet, the ring, where the sheet's centre sits in the ring's
+ * frame (the offset), its support, and the positions a run starts from
+ * (the flat sheet at load 0).  The experiment (dc_experiment_create) is
+ * built on one; what only needs the geometry (dcone plot, analyze,
+ * export-lammps) builds a set-up alone. */
+#ifndef DCONE_SETUP_H
+#define DCONE_SETUP_H
+
+#include "dcone/experiment.h"
+#include "dcone/forces.h"
+#include "support/support.h"
+
+struct dc_setup {
+	struct dc_params p;           /* resolved */
+	struct dc_sheet sheet;
+	struct dc_ring ring;
+	double off[2];                /* sheet centre in the ring frame [mm] */
+	struct dc_support support;
+	double *x;                    /* 3n: the flat sheet at load 0, ring frame */
+};
+
+/* The support a set-up uses (a parameter will name it). */
+extern const char dc_setup_support[];
+
+int dc_setup_build(struct dc_setup *su, const struct dc_params *p, char *err);
+void dc_setup_free(struct dc_setup *su);
+
+/* Reference position of particle i in the ring frame, lifted to height z. */
+static inline void dc_setup_place(const struct dc_setup *su, int i, double z, double *xi)
+{
+	xi[0] = su->sheet.x0[3 * i] + su->off[0];
+	xi[1] = su->sheet.x0[3 * i + 1] + su->off[1];
+	xi[2] = z;
+}
+
+/* Adds the initial out-of-plane noise (noise, seed) to the free particles
+ * of x: the same draws for every run of one seed. */
+void dc_setup_add_noise(const struct dc_setup *su, double *x);
+
+#endif /* DCONE_SETUP_H */
