@@ -1,5 +1,5 @@
 /* A load protocol: how an experiment goes from one row of steps.csv to the
- * next.  The experiment (src/solve/experiment.c, the dc_experiment_* API)
+ * next.  The experiment (the dc_experiment_* API, a facade over this)
  * owns the set-up, the model and the path (the last two rows' positions
  * and loads, which a checkpoint holds); a protocol computes step k from
  * them and keeps what else it needs (solver workspaces, velocities).  One

@@ -20,7 +20,8 @@ struct dc_setup {
 	double *x;                    /* 3n: the flat sheet at load 0, ring frame */
 };
 
-/* The support a set-up uses (a parameter will name it). */
+/* The name of the support (src/support/registry.c) a set-up uses: the
+ * clamp, the only one. */
 extern const char dc_setup_support[];
 
 int dc_setup_build(struct dc_setup *su, const struct dc_params *p, char *err);
