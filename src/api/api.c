@@ -14,6 +14,7 @@
 #include "dcone/observe.h"
 #include "dcone/params.h"
 #include "dcone/rundir.h"
+#include "protocol/protocol.h"
 
 /* ---- cases -------------------------------------------------------------- */
 
@@ -181,7 +182,7 @@ int dc_driver_create(struct dc_driver **dp, const struct dc_case *c, char *err)
 	}
 	d->model.sheet = dc_experiment_sheet(d->ex);
 	d->model.ring = dc_experiment_ring(d->ex);
-	d->model.fixed = d->model.sheet->clamped;
+	d->model.fixed = dc_experiment_setup(d->ex)->support.fixed;
 	d->model.nthreads = 1;
 	*dp = d;
 	return DC_OK;
