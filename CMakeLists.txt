@@ -151,6 +151,8 @@ target_compile_options(dcone_cli PRIVATE ${DCONE_WARN})
 # a user of libdcone does not see (include/dcone is the public API).
 target_include_directories(dcone_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(dcone_cli PRIVATE dcone Threads::Threads)
+# the library's internal headers (src/<folder>/<name>.h) too
+target_include_directories(dcone_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 # The manual pages and the bash completion are written by the program from
 # the tables its -h texts come from (cli/cli_doc.c), so they cannot drift.

@@ -81,11 +81,6 @@ struct dc_step {
 	struct dc_newton_times t;  /* Newton: the step's time by phase */
 };
 
-struct dc_energy;
-/* Sets st's energy columns (each term's energy, n_contact,
- * max_penetration) from e. */
-void dc_step_set_energies(struct dc_step *st, const struct dc_energy *e);
-
 struct dc_experiment;
 
 /* Builds the sheet, the ring and the solver for resolved parameters p. */

@@ -1,5 +1,5 @@
 /* A directory dcone writes into: its lock, and removing what dcone wrote
- * there without following a symbolic link out of it (dcone/io.h). */
+ * there without following a symbolic link out of it (io/outdir.h). */
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>

@@ -5,7 +5,7 @@
  * header before it looks at the payload, so random bytes would rarely get
  * further.  The first input byte therefore chooses: odd, the rest is the
  * file as it is; even, the rest gets its header's payload length and its
- * trailing FNV-1a checksum made right first (the format of dcone/io.h),
+ * trailing FNV-1a checksum made right first (the format of src/io/checkpoint.h),
  * so the fuzzer works on the payload. */
 #include "input.h"
 
