@@ -200,8 +200,11 @@ static void var_s(FILE *f, const char *name, const char *v, const char *comment)
 
 /* The energy terms in the deck's lines: @E their columns (E_stretch
  * E_bend ...), @$ the values of those columns in a print, @Q the LAMMPS
- * quantities they are, @V (a whole line) their definitions. */
-static void put_terms(FILE *f, char what)
+ * quantities they are, @V (a whole line) their definitions.  A term that
+ * is off in this experiment (on[k] = 0: not bound, as the ring's contact
+ * without a ring or an optional force not asked for) keeps its column,
+ * as in steps.csv, as a variable equal to 0. */
+static void put_terms(FILE *f, char what, const unsigned char *on)
 {
 	for (int k = 0; k < DC_NTERMS; k++) {
 		const struct dc_term_ops *o = dc_term_registry[k];
@@ -210,23 +213,26 @@ static void put_terms(FILE *f, char what)
 			fprintf(f, "%sE_%s", sep, o->name);
 		else if (what == '$')
 			fprintf(f, "%s$(v_E_%s:%%.17g)", sep, o->name);
-		else if (what == 'Q')
+		else if (what == 'Q' && on[k])
 			fprintf(f, "%s%s", sep, o->lammps_energy);
+		else if (what == 'Q')
+			fprintf(f, "%sv_E_%s", sep, o->name);
 		else
-			fprintf(f, "variable        E_%s equal %s\n", o->name, o->lammps_energy);
+			fprintf(f, "variable        E_%s equal %s\n", o->name,
+			        on[k] ? o->lammps_energy : "0");
 	}
 }
 
-static void lines(FILE *f, const char *const *text)
+static void lines(FILE *f, const char *const *text, const unsigned char *on)
 {
 	for (; *text; text++) {
 		if (strcmp(*text, "@V") == 0) {
-			put_terms(f, 'V');
+			put_terms(f, 'V', on);
 			continue;
 		}
 		for (const char *c = *text; *c; c++) {
 			if (c[0] == '@' && (c[1] == 'E' || c[1] == '$' || c[1] == 'Q'))
-				put_terms(f, *++c);
+				put_terms(f, *++c, on);
 			else
 				fputc(*c, f);
 		}
@@ -398,6 +404,15 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 {
 	const struct deck_ctx *c = ctx;
 	const struct dc_params *p = c->p;
+	/* which terms are on in this experiment (the rest are columns of 0) */
+	unsigned char on[DC_NTERMS] = { 0 };
+	{
+		const struct dc_term_src src = { c->s, c->ring, c->p };
+		struct dc_term t[DC_NTERMS];
+		const int nt = dc_terms_bind(&src, t);
+		for (int k = 0; k < nt; k++)
+			on[t[k].slot] = 1;
+	}
 	const struct dc_sheet *s = c->s;
 	const struct dc_lammps_derived *dv = c->dv;
 	(void)path;
@@ -409,7 +424,7 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 	        "# %s: %d particles (%d clamped, type 2; the rest type 1), %d bonds,\n"
 	        "# %d collinear triplets, as dcone builds them.\n",
 	        c->o->data_name, s->n, s->n_clamped, s->bonds.n, s->trip.n);
-	lines(f, deck_usage);
+	lines(f, deck_usage, on);
 	fprintf(f, "#\n# The dcone parameters it was exported from (dcone run's case.ini):\n");
 	for (int i = 0; i < dc_params_count(); i++) {
 		char val[64];
@@ -458,11 +473,11 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 	var_l(f, "dump_steps", p->dump_every > 0 ? p->dump_every : p->steps,
 	      "load steps between snapshots");
 
-	lines(f, deck_system);
+	lines(f, deck_system, on);
 	terms_part(c, DC_TERM_LAMMPS_STYLE, f);
-	lines(f, deck_system_end);
+	lines(f, deck_system_end, on);
 	terms_part(c, DC_TERM_LAMMPS_FIX, f);
-	lines(f, deck_common);
+	lines(f, deck_common, on);
 	return DC_OK;
 }
 

@@ -472,9 +472,12 @@ static void check_fire(const char *dir, const struct dc_experiment *ex, const ch
 	const struct dc_sheet *s = dc_experiment_sheet(ex);
 	const struct dc_ring *ring = dc_experiment_ring(ex);
 	char path[PATHLEN], snap[PATHLEN];
-	double row[11];
+	/* fire.txt: step d eps F, the terms' energies (DC_TERMS order, the
+	 * first three stretch, bend, contact), n_contact residual iterations */
+	enum { NC = 4 + DC_NTERMS, NCOL = NC + 3 };
+	double row[NCOL];
 
-	assert_int_equal(last_row(join(path, dir, "fire.txt"), row, 11), p->steps + 1);
+	assert_int_equal(last_row(join(path, dir, "fire.txt"), row, NCOL), p->steps + 1);
 	struct dc_dump_frame fr;
 	snprintf(snap, sizeof snap, "%.500s/snapshots/step_%06d.dump", dir, p->steps);
 	read_frame(snap, s, &fr);
@@ -497,14 +500,14 @@ static void check_fire(const char *dir, const struct dc_experiment *ex, const ch
 	              "(LAMMPS %.9g), E_s %.9g, E_b %.9g, E_c %.9g mJ (LAMMPS %.9g %.9g %.9g), "
 	              "contacts %d (LAMMPS %g), residual %.3g N after %g iterations\n",
 	              law, p->steps, d, row[1], F, row[3], Es, Eb, Ec, row[4], row[5], row[6],
-	              nc, row[7], row[8], row[9]);
+	              nc, row[NC], row[NC + 1], row[NC + 2]);
 	print_message("  largest penetration %.3g mm, ramp %.3g mm\n", pen, ring->ramp);
 	print_message("  relative differences: d %.2e, F %.2e, E_s %.2e, E_b %.2e, E_c %.2e\n",
 	              rel(d, row[1]), rel(F, row[3]), rel(Es, row[4]), rel(Eb, row[5]),
 	              rel(Ec, row[6]));
 	assert_true(nc > 0);
 	assert_true(pen > ring->ramp);
-	assert_int_equal(nc, (int)row[7]);
+	assert_int_equal(nc, (int)row[NC]);
 	assert_true(rel(d, row[1]) < TOL && fabs(d - dc_experiment_d(p, p->steps)) < 1e-12);
 	assert_true(rel(F, row[3]) < TOL);
 	assert_true(rel(Es, row[4]) < TOL);
@@ -537,8 +540,10 @@ static void test_exported_deck_runs(void **state)
 		if (l == 0) {
 			/* damped: a few hundred MD steps; the table and the dump */
 			run_lmp(sub, "", "in.dcone", "-var md_steps 400 -var md_per_step 100");
-			double row[11];
-			assert_int_equal(last_row(join(path, sub, "damped.txt"), row, 11), 5);
+			/* damped.txt: md_step time d eps F, the terms' energies,
+			 * n_contact residual ke */
+			double row[8 + DC_NTERMS];
+			assert_int_equal(last_row(join(path, sub, "damped.txt"), row, 8 + DC_NTERMS), 5);
 			assert_true(row[0] == 400);
 			assert_true(row[2] > 0 && isfinite(row[4]));   /* d > 0, F finite */
 			struct dc_dump_frame *frames;

@@ -44,10 +44,38 @@ struct fixture {
 	struct dc_sheet s;
 	struct dc_ring ring;
 	double *x;
+	struct dc_params p;
 	struct dc_term t[DC_NTERMS];
 	int nt;
 };
 static struct fixture fx;
+
+/* The parameters the terms are bound with: the defaults with the fixture's
+ * sheet (h, q0, E), and every key a term reads that is 0 there (a term
+ * off by default, as an optional force) set to 1, so that every
+ * registered term is on and checked below, whatever its keys. */
+static void term_params(struct dc_params *p)
+{
+	char err[DC_ERRLEN];
+	dc_params_defaults(p);
+	p->h = THICK;
+	p->q0 = Q0;
+	p->E = E_MOD;
+	for (int k = 0; k < DC_NTERMS; k++)
+		for (const char *const *key = dc_term_registry[k]->keys; key && *key; key++) {
+			const int i = dc_params_index(*key);
+			if (i < 0)
+				continue;   /* test_registry names it */
+			const struct dc_param_info *pi = dc_params_info(i);
+			if (pi->type != DC_PARAM_DOUBLE && pi->type != DC_PARAM_INT)
+				continue;
+			const char *field = (const char *)p + pi->offset;
+			const int zero = pi->type == DC_PARAM_DOUBLE ? *(const double *)field == 0.0
+			                                             : *(const int *)field == 0;
+			if (zero && dc_params_set(p, NULL, *key, "1", "the test", err) != DC_OK)
+				fail_msg("%s", err);
+		}
+}
 
 static int setup(void **state)
 {
@@ -71,7 +99,8 @@ static int setup(void **state)
 			m++;
 		}
 	fx.ring.z_t = zs / m + 0.5 * fx.ring.reach;
-	const struct dc_term_src src = { &fx.s, &fx.ring, NULL };
+	term_params(&fx.p);
+	const struct dc_term_src src = { &fx.s, &fx.ring, &fx.p };
 	fx.nt = dc_terms_bind(&src, fx.t);
 	return 0;
 }
@@ -122,9 +151,12 @@ static void test_registry(void **state)
 	for (int k = 0; k < fx.nt; k++)
 		assert_int_equal(fx.t[k].slot, k);
 	/* without a ring: the ring's contact is not bound */
-	const struct dc_term_src bare = { &fx.s, NULL, NULL };
+	const struct dc_term_src bare = { &fx.s, NULL, &fx.p };
 	struct dc_term t[DC_NTERMS];
-	assert_int_equal(dc_terms_bind(&bare, t), DC_NTERMS - 1);
+	const int nb = dc_terms_bind(&bare, t);
+	assert_int_equal(nb, DC_NTERMS - 1);
+	for (int k = 0; k < nb; k++)
+		assert_string_not_equal(t[k].ops->name, "contact");
 }
 
 /* ---- a term as a callback ----------------------------------------------- */
@@ -241,7 +273,9 @@ static void test_forces(void **state)
 		assert_memory_equal(x, fx.x, 3 * (size_t)n * sizeof *x);
 		print_message("%s forces: max |F| %.3g, max error/bound %.3g\n", t->ops->name,
 		              fbig, worst);
-		assert_true(fbig > 1e-2);
+		/* a force to compare: a term checked against zero forces alone
+		 * would say nothing (the tolerances above are relative to S) */
+		assert_true(fbig > 0.0);
 	}
 	free(x);
 	free(f);
@@ -306,7 +340,13 @@ static void test_hessian(void **state)
 		assert_memory_equal(x, fx.x, 3 * (size_t)n * sizeof *x);
 		print_message("%s Hessian: %ld entries, max |H| %.3g, max error/bound %.3g\n",
 		              t->ops->name, compared, hmax, worst);
-		assert_true(hmax > 1e-2);
+		/* a Hessian to compare, unless the term is linear in x (its forces
+		 * the same in the flat sheet: gravity, a constant load), whose
+		 * Hessian is zero and was compared above with differences that
+		 * are zero too */
+		term_energy(t, fx.s.x0, fp);
+		const int linear = memcmp(fa, fp, 3 * (size_t)n * sizeof *fa) == 0;
+		assert_true(hmax > 0.0 || linear);
 	}
 	free(x);
 	free(fp);
