@@ -32,8 +32,11 @@
 #      against h (fc_vs_h.ini then fc_vs_h_fine.ini), the clamp varied
 #      (thetac_vs_rc.ini: theta_c against 1 - R_c/R_r, F_c against the gap),
 #      theta_c against eps (thetac_vs_eps.ini), n_w against R_r/(R_p - R_r)
-#      (nw_vs_ratio.ini): each dcone sweep + dcone fit, the fits printed
-#      beside the paper's slopes (reported, not pass/fail)
+#      (nw_vs_ratio.ini), F_c against R_p - R_c (fc_vs_rp.ini), n_w against
+#      R_c/R_r (nw_vs_rc.ini) and against h (nw_vs_h.ini, each sheet's rows),
+#      N_max and theta_c against h (nmax_vs_h.ini): each dcone sweep +
+#      dcone fit, the fits printed beside the paper's slopes (reported, not
+#      pass/fail)
 #
 # Environment: DCONE_BIN, DCONE_BUILD_DIR (set by make validate);
 # VALIDATE_DIR (default runs/validate; reruns resume), VALIDATE_JOBS
@@ -56,6 +59,10 @@ check() { # WHAT OK(0/1) DETAIL: a bound the physics or the numerics set
 }
 compare() { # WHAT SAME(0/1) DETAIL: against the paper's number, reported (not a failure)
 	if [ "$2" = 1 ]; then echo "  same  $1: $3"; else echo "  DIFF  $1: $3"; fi
+}
+rows_where() { # SWEEP_CSV KEY VALUE OUT_DIR: OUT_DIR/sweep.csv with the rows whose KEY is VALUE
+	mkdir -p "$4"
+	awk -F, -v k="$2" -v v="$3" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; print; next } $c[k] == v' "$1" >"$4/sweep.csv"
 }
 jget() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); v=d
 for k in sys.argv[2].split('.'): v=v[k] if v is not None else None
@@ -145,8 +152,7 @@ echo "  status: $(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
 # one fit per bending constant: a sweep directory of its rows each
 for bf in 1 0.19245; do
 	d=$out/fc_vs_gap_bend-bend_factor=$bf
-	mkdir -p "$d"
-	awk -F, -v bf="$bf" 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; print; next } $c["bend_factor"] == bf' "$sw" >"$d/sweep.csv"
+	rows_where "$sw" bend_factor "$bf" "$d"
 	"$dcone" fit "$d" --relation fc_gap --relation nw_ratio >"$d/fit.txt" 2>&1 || true
 	echo "  bend_factor = $bf, dcone fit:"
 	sed 's/^/    /' "$d/fit.txt"
@@ -158,18 +164,28 @@ echo "  n_w against R_r/(R_p - R_r): its Fig. 5a's guide line has slope 1/2"
 
 # ---- 3. the other studies (VALIDATE_STUDIES=1) -----------------------------------
 if [ "${VALIDATE_STUDIES:-0}" = 1 ]; then
-	# study PLAN RELATION...: the sweep, then the fits
+	# sweep PLAN: the sweep into $out/PLAN
+	sweep() {
+		echo
+		echo "== 3. examples/$1.ini (-j $jobs)"
+		t0=$(date +%s)
+		"$dcone" sweep "$src/examples/$1.ini" -o "$out/$1" -j "$jobs" -q || true
+		echo "  wall $(($(date +%s) - t0)) s"
+	}
+	# fit DIR FIT-ARGUMENTS...: dcone fit, its output indented
+	fit() {
+		local d=$1
+		shift
+		"$dcone" fit "$d" "$@" 2>&1 | sed 's/^/  /' || true
+	}
+	# study PLAN RELATION...: the sweep, then the built-in relations' fits
 	study() {
 		local plan=$1
 		shift
 		local rels=()
 		for r in "$@"; do rels+=(--relation "$r"); done
-		echo
-		echo "== 3. examples/$plan.ini (-j $jobs)"
-		t0=$(date +%s)
-		"$dcone" sweep "$src/examples/$plan.ini" -o "$out/$plan" -j "$jobs" -q || true
-		echo "  wall $(($(date +%s) - t0)) s"
-		"$dcone" fit "$out/$plan" "${rels[@]}" 2>&1 | sed 's/^/  /' || true
+		sweep "$plan"
+		fit "$out/$plan" "${rels[@]}"
 	}
 	study fc_vs_h fc_h
 	study fc_vs_h_fine fc_h fc_collapse
@@ -178,6 +194,24 @@ if [ "${VALIDATE_STUDIES:-0}" = 1 ]; then
 	study nw_vs_ratio nw_ratio
 	echo "  the paper: F_c ~ h^3.23 (simulations; 3 in the collapse), theta_c/1.21 ~ 1 - R_c/R_r,"
 	echo "  theta_c constant in eps away from the d-cone limit, n_w ~ (R_r/(R_p - R_r))^(1/2)"
+	# the relations of these plans are not built in: x and y from sweep.csv's columns
+	sweep fc_vs_rp
+	fit "$out/fc_vs_rp" --x "R_p - R_c" --y F_c --name fc_rp --expect 0.67
+	echo "  the paper (Fig. 7c): F_c ~ (R_p - R_c)^0.67 (simulations), ^1.30 (experiments)"
+	sweep nw_vs_rc
+	fit "$out/nw_vs_rc" --x "R_c/R_r" --y n_w --name nw_rc --expect 0
+	echo "  the paper (Fig. 8b): n_w relatively insensitive to R_c"
+	sweep nw_vs_h
+	for rp in 50 37.5; do
+		rows_where "$out/nw_vs_h/sweep.csv" R_p "$rp" "$out/nw_vs_h-R_p=$rp"
+		echo "  R_p = $rp:"
+		fit "$out/nw_vs_h-R_p=$rp" --x h --y n_w --name nw_h --expect 0
+	done
+	echo "  the paper (Fig. 8c): n_w grows as h falls, more so for thin sheets"
+	sweep nmax_vs_h
+	fit "$out/nmax_vs_h" --x h --y N_max --name nmax_h --expect 0 --no-figures
+	fit "$out/nmax_vs_h" --x h --y theta_c --name thetac_h --expect 0
+	echo "  the paper (Figs. 6c, 9c): N_max falls as h grows; theta_c much less dependent on h (max 0.66 rad)"
 fi
 
 echo
