@@ -28,11 +28,12 @@
 #      (scripts/compare_runs.py; docs/validation.md, "Same physics on every
 #      BLAS kernel")
 #   3. with VALIDATE_STUDIES=1, the paper's other studies from examples/
-#      (docs/validation.md reports them; about 2 h more on 2 cores): F_c
+#      (docs/validation.md reports them; about 3.5 h more on 2 cores, of which
+#      the Figs. 6c-9c plans 1.5 h at load 1-14): F_c
 #      against h (fc_vs_h.ini then fc_vs_h_fine.ini), the clamp varied
 #      (thetac_vs_rc.ini: theta_c against 1 - R_c/R_r, F_c against the gap),
 #      theta_c against eps (thetac_vs_eps.ini), n_w against R_r/(R_p - R_r)
-#      (nw_vs_ratio.ini), F_c against R_p - R_c (fc_vs_rp.ini), n_w against
+#      (nw_vs_ratio.ini), F_c against R_p - R_c (fc_vs_rp.ini, fc_vs_rp_far.ini), n_w against
 #      R_c/R_r (nw_vs_rc.ini) and against h (nw_vs_h.ini, each sheet's rows),
 #      N_max and theta_c against h (nmax_vs_h.ini): each dcone sweep +
 #      dcone fit, the fits printed beside the paper's slopes (reported, not
@@ -197,6 +198,9 @@ if [ "${VALIDATE_STUDIES:-0}" = 1 ]; then
 	# the relations of these plans are not built in: x and y from sweep.csv's columns
 	sweep fc_vs_rp
 	fit "$out/fc_vs_rp" --x "R_p - R_c" --y F_c --name fc_rp --expect 0.67
+	sweep fc_vs_rp_far
+	awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
+		{ printf "  R_p %s (to eps 0.6): F_c %s N at eps_c %s\n", $c["R_p"], $c["F_c"], $c["eps_c"] }' "$out/fc_vs_rp_far/sweep.csv" || true
 	echo "  the paper (Fig. 7c): F_c ~ (R_p - R_c)^0.67 (simulations), ^1.30 (experiments)"
 	sweep nw_vs_rc
 	fit "$out/nw_vs_rc" --x "R_c/R_r" --y n_w --name nw_rc --expect 0
