@@ -198,9 +198,13 @@ if [ "${VALIDATE_STUDIES:-0}" = 1 ]; then
 	# the relations of these plans are not built in: x and y from sweep.csv's columns
 	sweep fc_vs_rp
 	fit "$out/fc_vs_rp" --x "R_p - R_c" --y F_c --name fc_rp --expect 0.67
+	# the widest sheet has no cone by fc_vs_rp.ini's eps_max: its row from fc_vs_rp_far.ini
+	# joins the others (a row without F_c is left out of a fit)
 	sweep fc_vs_rp_far
-	awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) c[$i] = i; next }
-		{ printf "  R_p %s (to eps 0.6): F_c %s N at eps_c %s\n", $c["R_p"], $c["F_c"], $c["eps_c"] }' "$out/fc_vs_rp_far/sweep.csv" || true
+	mkdir -p "$out/fc_vs_rp_all"
+	{ cat "$out/fc_vs_rp/sweep.csv"; tail -n +2 "$out/fc_vs_rp_far/sweep.csv"; } >"$out/fc_vs_rp_all/sweep.csv"
+	echo "  with fc_vs_rp_far.ini's row:"
+	fit "$out/fc_vs_rp_all" --x "R_p - R_c" --y F_c --name fc_rp --expect 0.67
 	echo "  the paper (Fig. 7c): F_c ~ (R_p - R_c)^0.67 (simulations), ^1.30 (experiments)"
 	sweep nw_vs_rc
 	fit "$out/nw_vs_rc" --x "R_c/R_r" --y n_w --name nw_rc --expect 0
