@@ -31,9 +31,10 @@ void dc_chol_destroy(struct dc_chol *c);
 /* Factorizes A + lam I.  1: positive definite (the factor held from now
  * on), 0: not (no factor held), -1: solver failure.  Decided by a
  * supernodal LL' factorization, which CHOLMOD chooses where the factor has
- * dense blocks (the sheet's Hessian; dc_chol_info says); where it chooses
- * a simplicial one, that is LDL' and 1 means only nonsingular (a
- * tridiagonal matrix of order 60 with negative eigenvalues gave 1). */
+ * dense blocks (the sheet's Hessian; dc_chol_info says), or, where it
+ * chooses a simplicial LDL' one (a small, sparse matrix), by the signs of
+ * D (Sylvester's law of inertia: LDL' itself succeeds on an indefinite
+ * matrix with nonzero pivots; test_chol's tridiagonal of order 60). */
 int dc_chol_factor(struct dc_chol *c, double lam);
 
 /* 1 if dc_chol_factor_pair may be called (the split, with two whole

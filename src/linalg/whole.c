@@ -57,7 +57,20 @@ int dc_whole_factor(struct dc_whole *h, const struct dc_csc *A, double lam)
 		return 0;
 	if (!ok || h->cm.status < CHOLMOD_OK)
 		return -1;
-	return h->L->minor == h->L->n;
+	if (h->L->minor != h->L->n)
+		return 0;
+	/* A simplicial factor (CHOLMOD's choice for a small, sparse matrix) is
+	 * LDL', which succeeds on an indefinite matrix as long as no pivot is
+	 * zero: by Sylvester's law of inertia the matrix is positive definite
+	 * exactly when every D_jj, the first entry of column j, is > 0. */
+	if (!h->L->is_super && !h->L->is_ll) {
+		const int *Lp = h->L->p;
+		const double *Lx = h->L->x;
+		for (size_t j = 0; j < h->L->n; j++)
+			if (!(Lx[Lp[j]] > 0.0))
+				return 0;
+	}
+	return 1;
 }
 
 int dc_whole_solve(struct dc_whole *h, double *b)

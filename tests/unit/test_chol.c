@@ -129,6 +129,45 @@ static void test_inertia_and_solves(void **state)
 	dc_chol_destroy(c);
 }
 
+/* A small, sparse matrix, which CHOLMOD factorizes simplicially (LDL'):
+ * the tridiagonal T = tridiag(-1, d, -1) of order 60, eigenvalues
+ * d - 2 cos(i pi / 61), i = 1..60.  With d = 1.9 its smallest is
+ * 1.9 - 2 cos(pi / 61) = -0.0973 < 0 (six are negative: 2 cos(i pi / 61)
+ * > 1.9 for i <= 6): not positive definite, although every pivot of LDL'
+ * is nonzero; with d = 2.1 the smallest is +0.1027.
+ * Each is 0.097 or more from 0, far above round-off. */
+static void test_simplicial_indefinite(void **state)
+{
+	(void)state;
+	enum { T = 60 };
+	static long colp[T + 1];
+	static int rowi[2 * T];
+	static double val[2 * T];
+	char err[DC_ERRLEN];
+	for (int k = 0; k < 2; k++) {
+		const double d = k == 0 ? 1.9 : 2.1;
+		long n = 0;
+		for (int c = 0; c < T; c++) {
+			colp[c] = n;
+			if (c > 0) {
+				rowi[n] = c - 1;
+				val[n++] = -1.0;
+			}
+			rowi[n] = c;
+			val[n++] = d;
+		}
+		colp[T] = n;
+		const struct dc_csc A = { T, n, colp, rowi, val };
+		struct dc_chol *c;
+		assert_int_equal(dc_chol_create(&c, &A, 1, err), DC_OK);
+		struct dc_chol_info ci;
+		dc_chol_info(c, &ci);
+		assert_int_equal(ci.supernodal, 0);   /* the case this test is about */
+		assert_int_equal(dc_chol_factor(c, 0.0), k == 0 ? 0 : 1);
+		dc_chol_destroy(c);
+	}
+}
+
 static void test_pcg(void **state)
 {
 	(void)state;
@@ -159,6 +198,7 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_inertia_and_solves),
+		cmocka_unit_test(test_simplicial_indefinite),
 		cmocka_unit_test(test_pcg),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
