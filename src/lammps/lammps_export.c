@@ -178,6 +178,10 @@ struct deck_ctx {
 	const struct dc_ring *ring;
 	const struct dc_lammps_opts *o;
 	const struct dc_lammps_derived *dv;
+	/* the terms on in this experiment (bound once), and by registry slot */
+	struct dc_term t[DC_NTERMS];
+	int nt;
+	unsigned char on[DC_NTERMS];
 };
 
 /* "variable NAME index VALUE   # comment" with aligned columns. */
@@ -392,27 +396,16 @@ static const char *const deck_common[] = {
 /* Each term's lines of one part of the deck (terms/term.h). */
 static void terms_part(const struct deck_ctx *c, enum dc_term_lammps_part part, FILE *f)
 {
-	const struct dc_term_src src = { c->s, c->ring, c->p };
-	struct dc_term t[DC_NTERMS];
-	const int nt = dc_terms_bind(&src, t);
-	for (int k = 0; k < nt; k++)
-		if (t[k].ops->lammps)
-			t[k].ops->lammps(t[k].data, part, f);
+	for (int k = 0; k < c->nt; k++)
+		if (c->t[k].ops->lammps)
+			c->t[k].ops->lammps(c->t[k].data, part, f);
 }
 
 static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 {
 	const struct deck_ctx *c = ctx;
 	const struct dc_params *p = c->p;
-	/* which terms are on in this experiment (the rest are columns of 0) */
-	unsigned char on[DC_NTERMS] = { 0 };
-	{
-		const struct dc_term_src src = { c->s, c->ring, c->p };
-		struct dc_term t[DC_NTERMS];
-		const int nt = dc_terms_bind(&src, t);
-		for (int k = 0; k < nt; k++)
-			on[t[k].slot] = 1;
-	}
+	const unsigned char *on = c->on;   /* the rest are columns of 0 */
 	const struct dc_sheet *s = c->s;
 	const struct dc_lammps_derived *dv = c->dv;
 	(void)path;
@@ -486,7 +479,12 @@ int dc_lammps_write_deck(const char *path, const struct dc_params *p,
                          const struct dc_lammps_opts *o,
                          const struct dc_lammps_derived *dv, char *err)
 {
-	struct deck_ctx c = { p, s, ring, o, dv };
+	struct deck_ctx c = { p, s, ring, o, dv, .nt = 0 };
+	const struct dc_term_src src = { s, ring, p };
+	c.nt = dc_terms_bind(&src, c.t);
+	memset(c.on, 0, sizeof c.on);
+	for (int k = 0; k < c.nt; k++)
+		c.on[c.t[k].slot] = 1;
 	return dc_atomic_write(path, write_deck, &c, err);
 }
 
