@@ -36,6 +36,8 @@ enum dc_on_fail { DC_ON_FAIL_CONTINUE = 0, DC_ON_FAIL_STOP = 1 };
 /* quasistatic: each row relaxed to equilibrium (the solver); damped: the
  * authors' damped molecular dynamics (src/solve/damped.c), each row the
  * state when the clamp, moving at pull_speed, reaches that row's d. */
+/* The supports (src/support/registry.c lists their implementations). */
+enum dc_support_kind { DC_SUPPORT_CLAMP = 0 };
 enum dc_protocol { DC_PROTOCOL_QUASISTATIC = 0, DC_PROTOCOL_DAMPED = 1 };
 /* The ring's contact law (terms/forces.h). */
 enum dc_contact_law { DC_CONTACT_HOOKE = 0, DC_CONTACT_HERTZ = 1 };
@@ -198,6 +200,9 @@ int dc_params_fingerprint(const struct dc_params *p, char *buf, size_t len);
 /* 1 if row i is in the fingerprint; 0 for the outputs that follow from the
  * snapshots (vtk), which a resume may change and which runs written before
  * the key existed lack. */
+/* 1 if key i came after fingerprints were first stored: it is in a
+ * fingerprint only where its value is not its default. */
+int dc_params_late(int i);
 int dc_params_fingerprinted(int i);
 
 /* The table for `dcone run -h`: key, unit, default, rule, description. */

@@ -27,6 +27,8 @@ X(DOUBLE, R_r, "mm", "15", SCALE, NULL,
   "ring radius: the innermost, as the sheet's mid-surface sees it")
 X(DOUBLE, R_c, "mm", "11", SCALE0, NULL,
   "clamp radius (0: the centre particle only)")
+X(ENUM, support, "-", "clamp", NAME, support_names,
+  "how the load acts: clamp (the disk r <= R_c moved rigidly by d)")
 X(DOUBLE, h, "mm", "0.075", SCALE, NULL,
   "sheet thickness")
 X(DOUBLE, E, "MPa", "3600", SCALE, NULL,

@@ -18,6 +18,7 @@
 static const char *const law_names[] = { "hooke", "hertz", NULL };
 static const char *const solver_names[] = { "newton", "fire", NULL };
 static const char *const on_fail_names[] = { "continue", "stop", NULL };
+static const char *const support_names[] = { "clamp", NULL };
 static const char *const protocol_names[] = { "quasistatic", "damped", NULL };
 static const char *const predictor_names[] = { "guarded", "secant", NULL };
 static const char *const cone_angle_names[] = { "ring", "sheet", NULL };
@@ -27,6 +28,7 @@ static const char *const off_on_names[] = { "off", "on", NULL };
 _Static_assert(DC_CONTACT_HOOKE == 0 && DC_CONTACT_HERTZ == 1, "law_names order");
 _Static_assert(DC_SOLVER_NEWTON == 0 && DC_SOLVER_FIRE == 1, "solver_names order");
 _Static_assert(DC_ON_FAIL_CONTINUE == 0 && DC_ON_FAIL_STOP == 1, "on_fail_names order");
+_Static_assert(DC_SUPPORT_CLAMP == 0, "support_names order");
 _Static_assert(DC_PROTOCOL_QUASISTATIC == 0 && DC_PROTOCOL_DAMPED == 1, "protocol_names order");
 _Static_assert(DC_PREDICTOR_GUARDED == 0 && DC_PREDICTOR_SECANT == 1, "predictor_names order");
 _Static_assert(DC_CONE_ANGLE_RING == 0 && DC_CONE_ANGLE_SHEET == 1, "cone_angle_names order");
@@ -726,9 +728,30 @@ int dc_params_fingerprinted(int i)
 	return i >= 0 && i < NPARAMS && i != DC_ROW_vtk;
 }
 
+/* Keys added after checkpoints and sweeps first stored fingerprints: each is
+ * written only where it differs from its default, so that a run started
+ * before the key existed (which had that default's behaviour) still resumes,
+ * and a new key at its default changes no existing fingerprint. */
+static const char *const late_keys[] = { "support", NULL };
+
+static int late_key(const char *key)
+{
+	for (int k = 0; late_keys[k]; k++)
+		if (strcmp(late_keys[k], key) == 0)
+			return 1;
+	return 0;
+}
+
+int dc_params_late(int i)
+{
+	return i >= 0 && i < NPARAMS && late_key(table[i].key);
+}
+
 int dc_params_fingerprint(const struct dc_params *p, char *buf, size_t len)
 {
 	size_t used = 0;
+	if (len)
+		buf[0] = '\0';
 	for (int i = 0; i < NPARAMS; i++) {
 		char val[64];
 		if (!dc_params_fingerprinted(i))
@@ -737,6 +760,8 @@ int dc_params_fingerprint(const struct dc_params *p, char *buf, size_t len)
 			snprintf(val, sizeof val, "%.17g", get_num(p, &table[i]));
 		else
 			dc_params_format_value(p, i, val, sizeof val);
+		if (late_key(table[i].key) && strcmp(val, table[i].default_text) == 0)
+			continue;
 		int w = snprintf(buf + used, len - used, "%s=%s\n", table[i].key, val);
 		if (w < 0 || (size_t)w >= len - used)
 			return DC_EINVAL;

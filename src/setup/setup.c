@@ -7,8 +7,6 @@
 #include "core/rng.h"
 #include "setup/setup.h"
 
-const char dc_setup_support[] = "clamp";
-
 int dc_setup_build(struct dc_setup *su, const struct dc_params *p, char *err)
 {
 	memset(su, 0, sizeof *su);
@@ -30,7 +28,7 @@ int dc_setup_build(struct dc_setup *su, const struct dc_params *p, char *err)
 	su->ring.k = p->contact_k;
 	su->ring.law = (enum dc_contact_law)p->contact_law;
 	su->ring.ramp = p->contact_law == DC_CONTACT_HOOKE ? p->contact_ramp : 0.0;
-	rc = dc_support_init(&su->support, dc_setup_support, &su->sheet, su->off, p, err);
+	rc = dc_support_init_of(&su->support, p, &su->sheet, su->off, err);
 	if (rc != DC_OK) {
 		dc_sheet_free(&su->sheet);
 		return rc;

@@ -21,10 +21,7 @@ struct dc_setup {
 	double *x;                    /* 3n: the flat sheet at load 0, ring frame */
 };
 
-/* The name of the support (src/support/registry.c) a set-up uses: the
- * clamp, the only one. */
-extern const char dc_setup_support[];
-
+/* Builds the set-up of p: its sheet, ring and offset, and the support p->support names. */
 int dc_setup_build(struct dc_setup *su, const struct dc_params *p, char *err);
 void dc_setup_free(struct dc_setup *su);
 

@@ -5,7 +5,8 @@
 #include "core/lookup.h"
 #include "support/support.h"
 
-/* Every support, by the name of its ops table dc_support_NAME (src/support/NAME.c). */
+/* Every support, by the name of its ops table dc_support_NAME (src/support/NAME.c);
+ * the parameter `support` names it (its names: src/params/params.c). */
 #define DC_SUPPORTS(X) \
 	X(clamp)
 
@@ -38,6 +39,21 @@ int dc_support_init(struct dc_support *s, const char *name, const struct dc_shee
 	if (rc != DC_OK)
 		s->ops = NULL;
 	return rc;
+}
+
+int dc_support_init_of(struct dc_support *s, const struct dc_params *p, const struct dc_sheet *sheet,
+                       const double off[2], char *err)
+{
+	const struct dc_param_info *pi = dc_params_info(dc_params_index("support"));
+	int n = 0;
+	while (pi->names[n])
+		n++;
+	if (p->support < 0 || p->support >= n) {
+		memset(s, 0, sizeof *s);
+		snprintf(err, DC_ERRLEN, "support = %d is not a support of the parameter table", p->support);
+		return DC_EINVAL;
+	}
+	return dc_support_init(s, pi->names[p->support], sheet, off, p, err);
 }
 
 void dc_support_free(struct dc_support *s)

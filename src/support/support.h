@@ -44,6 +44,9 @@ const struct dc_support_ops *dc_support_find(const char *name, char *err);
 /* Sets up support name for sheet (its centre at off in the ring frame). */
 int dc_support_init(struct dc_support *s, const char *name, const struct dc_sheet *sheet,
                     const double off[2], const struct dc_params *p, char *err);
+/* Sets up the support the parameter `support` of p names. */
+int dc_support_init_of(struct dc_support *s, const struct dc_params *p, const struct dc_sheet *sheet,
+                       const double off[2], char *err);
 void dc_support_free(struct dc_support *s);
 
 static inline void dc_support_place(const struct dc_support *s, double d, double *x)

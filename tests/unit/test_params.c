@@ -883,15 +883,22 @@ static void test_fingerprint(void **state)
 	char a[DC_PARAMS_FINGERPRINT_LEN], b[DC_PARAMS_FINGERPRINT_LEN], small[64];
 	odd_params(&p, &prov);
 	assert_int_equal(dc_params_fingerprint(&p, a, sizeof a), DC_OK);
-	/* every key but the outputs that follow from the snapshots (vtk) */
+	/* every key but the outputs that follow from the snapshots (vtk), and
+	 * the keys added later (dc_params_late) where they have their default */
 	for (int i = 0; i < dc_params_count(); i++) {
-		char kv[80];
+		char kv[80], val[64];
 		snprintf(kv, sizeof kv, "\n%s=", dc_params_info(i)->key);
-		if (dc_params_fingerprinted(i) != (strstr(a, kv) != NULL || strncmp(a, kv + 1,
-		                                   strlen(kv + 1)) == 0))
+		dc_params_format_value(&p, i, val, sizeof val);
+		int expect = dc_params_fingerprinted(i) &&
+		             !(dc_params_late(i) && strcmp(val, dc_params_info(i)->default_text) == 0);
+		if (expect != (strstr(a, kv) != NULL || strncmp(a, kv + 1, strlen(kv + 1)) == 0))
 			fail_msg("key '%s' is %sin the fingerprint", dc_params_info(i)->key,
-			         dc_params_fingerprinted(i) ? "not " : "");
+			         expect ? "not " : "");
 	}
+	/* a run made before `support` existed (the clamp) keeps its fingerprint */
+	assert_int_equal(dc_params_late(dc_params_index("support")), 1);
+	assert_int_equal(dc_params_late(dc_params_index("R_c")), 0);
+	assert_null(strstr(a, "support="));
 	assert_int_equal(dc_params_fingerprinted(dc_params_index("vtk")), 0);
 	assert_int_equal(dc_params_fingerprinted(dc_params_index("dump_every")), 1);
 	assert_contains(a, "contact_law=hooke\n");
