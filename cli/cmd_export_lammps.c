@@ -29,8 +29,8 @@ static const char usage[] =
 	"\n"
 	"Writes the experiment as LAMMPS input: DIR/data.dcone (the flat sheet at the\n"
 	"offset from the ring axis: atoms 1..n in dcone's particle order, type 1 free\n"
-	"and 2 clamped, a bond for every dcone bond and an angle for every collinear\n"
-	"triplet), DIR/in.dcone (the deck) and DIR/case.ini (the parameters).\n"
+	"and 2 held by the support, a bond for every dcone bond and an angle for every\n"
+	"collinear triplet), DIR/in.dcone (the deck) and DIR/case.ini (the parameters).\n"
 	"Parameters are resolved exactly as by 'dcone run': the defaults, then those of\n"
 	"CASE.ini, then KEY=VALUE.  Run the deck in DIR:\n"
 	"\n"
@@ -260,9 +260,9 @@ int cmd_export_lammps(int argc, char **argv)
 		goto out;
 	}
 	const struct dc_sheet *s = &su.sheet;
-	printf("wrote %s/{%s,%s,case.ini}: %d atoms, %d bonds, %d angles, %d clamped\n", o.dir,
+	printf("wrote %s/{%s,%s,case.ini}: %d atoms, %d bonds, %d angles, %d %s\n", o.dir,
 	       dc_lammps_data_file, dc_lammps_deck_file, s->n, s->bonds.n, s->trip.n,
-	       s->n_clamped);
+	       su.support.n_fixed, su.support.ops->held);
 	printf("damped: dt %.6g ms, %ld MD steps (%ld per load step) at %g mm/ms to d = %g mm\n",
 	       dv.dt, dv.md_steps, dv.md_per_step, dv.pull_speed, dv.d_max);
 	printf("run:    cd %s && lmp -in %s [-var protocol damped|fire]\n", o.dir,

@@ -113,7 +113,9 @@ const char *dc_driver_column(int i);
 const char *dc_driver_column_unit(int i);
 
 /* The sheet: particles, reference positions (3n, z = 0, sheet centre at
- * the origin) and clamped flags (n, 1 clamped). */
+ * the origin) and the support's flags (n, 1 for a particle it holds: the
+ * clamped disk, the pinned circle; the name is the clamp's, the first
+ * support's). */
 int dc_driver_n(const struct dc_driver *d);
 const double *dc_driver_reference(const struct dc_driver *d);
 const unsigned char *dc_driver_clamped(const struct dc_driver *d);
@@ -128,8 +130,8 @@ const int *dc_driver_triangles(struct dc_driver *d, int *count, char *err);
 
 /* Positions (3n) [mm] of the last step (the flat sheet before the first). */
 const double *dc_driver_positions(const struct dc_driver *d);
-/* f = -dE/dx [N] (3n, every particle, clamped ones too: their sum is the
- * reaction) at the current positions, and energies[dc_driver_energy_count()
+/* f = -dE/dx [N] (3n, every particle, the support's too: minus the sum of
+ * their f_z is the reaction) at the current positions, and energies[dc_driver_energy_count()
  * + 1] [mJ] = each energy term's (today stretching, bending, ring contact),
  * then the total (energies may be NULL). */
 int dc_driver_forces(struct dc_driver *d, double *f, double *energies, char *err);

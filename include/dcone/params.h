@@ -37,7 +37,7 @@ enum dc_on_fail { DC_ON_FAIL_CONTINUE = 0, DC_ON_FAIL_STOP = 1 };
  * authors' damped molecular dynamics (src/solve/damped.c), each row the
  * state when the clamp, moving at pull_speed, reaches that row's d. */
 /* The supports (src/support/registry.c lists their implementations). */
-enum dc_support_kind { DC_SUPPORT_CLAMP = 0 };
+enum dc_support_kind { DC_SUPPORT_CLAMP = 0, DC_SUPPORT_PIN = 1 };
 enum dc_protocol { DC_PROTOCOL_QUASISTATIC = 0, DC_PROTOCOL_DAMPED = 1 };
 /* The ring's contact law (terms/forces.h). */
 enum dc_contact_law { DC_CONTACT_HOOKE = 0, DC_CONTACT_HERTZ = 1 };
@@ -218,14 +218,16 @@ int dc_params_write_ini(const char *path, const struct dc_params *p,
                         const struct dc_params_prov *prov, char *err);
 
 /* src/io/params_json.c: every resolved parameter at the top level under its
- * key (enums by name), plus "version", "n_particles", "n_bonds",
- * "n_triplets" and "n_clamped" of sheet s, and (pv not NULL) the
- * "provenance" object of pv (dcone/provenance.h), written atomically. */
+ * key (enums by name), plus "version", "n_particles", "n_bonds" and
+ * "n_triplets" of sheet s, "n_fixed": n_fixed, the particles the support
+ * holds (the clamped disk, the pinned circle), and "n_clamped", the same
+ * number under its first name, and (pv not NULL) the "provenance" object
+ * of pv (dcone/provenance.h), written atomically. */
 struct dc_provenance;
 struct dc_sheet;
 int dc_params_write_json(const char *path, const struct dc_params *p,
-                         const struct dc_sheet *s, const struct dc_provenance *pv,
-                         char *err);
+                         const struct dc_sheet *s, int n_fixed,
+                         const struct dc_provenance *pv, char *err);
 
 /* The damped protocol's scales (docs/model.md, "The damped protocol"), from
  * p's material, geometry, contact and md_mass (resolved or not; an md_mass

@@ -26,9 +26,10 @@ X(DOUBLE, R_p, "mm", "30", SCALE, NULL,
 X(DOUBLE, R_r, "mm", "15", SCALE, NULL,
   "ring radius: the innermost, as the sheet's mid-surface sees it")
 X(DOUBLE, R_c, "mm", "11", SCALE0, NULL,
-  "clamp radius (0: the centre particle only)")
+  "clamp radius (0: the centre particle only); for support = pin, the pinned circle's")
 X(ENUM, support, "-", "clamp", NAME, support_names,
-  "how the load acts: clamp (the disk r <= R_c moved rigidly by d)")
+  "how the load acts: clamp (the disk r <= R_c moved rigidly by d), pin (the particles "
+  "on the circle r = R_c moved rigidly by d, free to rotate)")
 X(DOUBLE, h, "mm", "0.075", SCALE, NULL,
   "sheet thickness")
 X(DOUBLE, E, "MPa", "3600", SCALE, NULL,

@@ -254,6 +254,8 @@ class Experiment:
 
     @property
     def clamped(self):
+        """(n,) bool: the particles the support holds (the clamped disk, the
+        pinned circle; the name is the clamp's)."""
         return self._array(library().dc_driver_clamped(self._h), self.n, 1, bool)[:, 0]
 
     def _indices(self, fn, width, *extra):
@@ -286,7 +288,8 @@ class Experiment:
 
     def forces(self):
         """(n, 3) forces -dE/dx [N] at the current positions, every particle
-        (the clamped ones' sum is the reaction on the clamp); sets
+        (minus the z sum over the support's, ``clamped``, is the reaction on
+        the support); sets
         ``energies``."""
         lib = library()
         f = np.zeros(3 * self.n)

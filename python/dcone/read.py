@@ -167,7 +167,8 @@ class Run:
     def lattice(self):
         """The sheet of the run's parameters, built by libdcone: a dict of
         'bonds' (nb, 2), 'triplets' (nt, 3), 'triangles' (ntri, 3) 0-based
-        particle indices, 'reference' (n, 3) [mm] and 'clamped' (n,) bool."""
+        particle indices, 'reference' (n, 3) [mm] and 'clamped' (n,) bool (the
+        particles the support holds)."""
         if self._lattice is None:
             from .lib import Experiment
             with Experiment(case=os.path.join(self.dir, "case.ini")) as ex:

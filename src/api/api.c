@@ -343,7 +343,7 @@ const double *dc_driver_reference(const struct dc_driver *d)
 
 const unsigned char *dc_driver_clamped(const struct dc_driver *d)
 {
-	return dc_experiment_sheet(d->ex)->clamped;
+	return dc_experiment_setup(d->ex)->support.fixed;
 }
 
 const int *dc_driver_bonds(const struct dc_driver *d, int *count)

@@ -112,7 +112,7 @@ int dc_dump_check_frame(const char *name, int n, const double *x,
 }
 
 int dc_dump_fwrite(FILE *f, const char *name, long timestep, int n,
-                   const double *x, const unsigned char *clamped,
+                   const double *x, const unsigned char *fixed,
                    const double *box, const struct dc_column *cols, int ncols,
                    char *err)
 {
@@ -135,7 +135,7 @@ int dc_dump_fwrite(FILE *f, const char *name, long timestep, int n,
 	if (fputc('\n', f) == EOF)
 		return dc_io_errno(err, "cannot write", name);
 	for (int i = 0; i < n; i++) {
-		int type = clamped && clamped[i] ? 2 : 1;
+		int type = fixed && fixed[i] ? 2 : 1;
 		if (fprintf(f, "%d %d %.17g %.17g %.17g", i + 1, type, x[3 * i],
 		            x[3 * i + 1], x[3 * i + 2]) < 0)
 			return dc_io_errno(err, "cannot write", name);
@@ -152,7 +152,7 @@ struct frame_ctx {
 	long timestep;
 	int n;
 	const double *x;
-	const unsigned char *clamped;
+	const unsigned char *fixed;
 	const double *box;
 	const struct dc_column *cols;
 	int ncols;
@@ -161,18 +161,18 @@ struct frame_ctx {
 static int write_frame(FILE *f, const char *path, void *ctx, char *err)
 {
 	const struct frame_ctx *c = ctx;
-	return dc_dump_fwrite(f, path, c->timestep, c->n, c->x, c->clamped, c->box,
+	return dc_dump_fwrite(f, path, c->timestep, c->n, c->x, c->fixed, c->box,
 	                      c->cols, c->ncols, err);
 }
 
 int dc_dump_write(const char *path, long timestep, int n, const double *x,
-                  const unsigned char *clamped, const double *box,
+                  const unsigned char *fixed, const double *box,
                   const struct dc_column *cols, int ncols, char *err)
 {
 	int rc = dc_dump_check_frame(path, n, x, cols, ncols, err);
 	if (rc != DC_OK)
 		return rc;
-	struct frame_ctx c = { timestep, n, x, clamped, box, cols, ncols };
+	struct frame_ctx c = { timestep, n, x, fixed, box, cols, ncols };
 	return dc_atomic_write(path, write_frame, &c, err);
 }
 

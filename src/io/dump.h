@@ -16,18 +16,19 @@
  *   ITEM: BOX BOUNDS ff ff ff xlo xhi / ylo yhi / zlo zhi  [mm]
  *   ITEM: ATOMS id type x y z <extra names...>
  * then one line per particle, ids 1..n in particle order, type 1 free and
- * 2 clamped.  OVITO and LAMMPS's read_dump open these.  A run writes one
- * file per frame, DIR/snapshots/step_NNNNNN.dump (dc_snapshot_path). */
+ * 2 held by the support (clamped, pinned).  OVITO and LAMMPS's read_dump
+ * open these.  A run writes one file per frame,
+ * DIR/snapshots/step_NNNNNN.dump (dc_snapshot_path). */
 
 /* The box of a dump: the bounding box of the n particles x (3n), widened on
  * every side by margin [mm] (box: xlo xhi ylo yhi zlo zhi). */
 void dc_dump_bounds(int n, const double *x, double margin, double box[6]);
 
-/* Writes one frame.  clamped (n) NULL: every particle is type 1.  box NULL:
- * dc_dump_bounds with a margin of 5% of the bounding box's largest side (at
- * least 1e-3 mm).  cols[0..ncols) each have n values. */
+/* Writes one frame.  fixed (n): type 2 where set (the support's mask);
+ * NULL: every particle is type 1.  box NULL: dc_dump_bounds with a margin
+ * of 5% of the bounding box's largest side (at least 1e-3 mm).  cols[0..ncols) each have n values. */
 int dc_dump_write(const char *path, long timestep, int n, const double *x,
-                  const unsigned char *clamped, const double *box,
+                  const unsigned char *fixed, const double *box,
                   const struct dc_column *cols, int ncols, char *err);
 /* DC_EINVAL with a message naming name if the frame cannot be written:
  * n < 0, no positions, a column without values or a name that is not
@@ -37,7 +38,7 @@ int dc_dump_check_frame(const char *name, int n, const double *x,
 /* The same frame appended to an open stream (several frames make a
  * multi-frame dump); name is used in messages. */
 int dc_dump_fwrite(FILE *f, const char *name, long timestep, int n,
-                   const double *x, const unsigned char *clamped,
+                   const double *x, const unsigned char *fixed,
                    const double *box, const struct dc_column *cols, int ncols,
                    char *err);
 

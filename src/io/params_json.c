@@ -45,8 +45,8 @@ static int write_text(FILE *f, const char *path, void *ctx, char *err)
 }
 
 int dc_params_write_json(const char *path, const struct dc_params *p,
-                         const struct dc_sheet *s, const struct dc_provenance *pv,
-                         char *err)
+                         const struct dc_sheet *s, int n_fixed,
+                         const struct dc_provenance *pv, char *err)
 {
 	cJSON *obj = cJSON_CreateObject();
 	int ok = obj != NULL;
@@ -57,7 +57,8 @@ int dc_params_write_json(const char *path, const struct dc_params *p,
 	ok = ok && cJSON_AddNumberToObject(obj, "n_particles", s->n) != NULL;
 	ok = ok && cJSON_AddNumberToObject(obj, "n_bonds", s->bonds.n) != NULL;
 	ok = ok && cJSON_AddNumberToObject(obj, "n_triplets", s->trip.n) != NULL;
-	ok = ok && cJSON_AddNumberToObject(obj, "n_clamped", s->n_clamped) != NULL;
+	ok = ok && cJSON_AddNumberToObject(obj, "n_clamped", n_fixed) != NULL;
+	ok = ok && cJSON_AddNumberToObject(obj, "n_fixed", n_fixed) != NULL;
 	ok = ok && (!pv || dc_provenance_json_add(obj, pv));
 	char *text = ok ? cJSON_Print(obj) : NULL;
 	cJSON_Delete(obj);

@@ -71,7 +71,7 @@ static long long int_value(const struct dc_vtu_frame *fr, enum int_array what, l
 {
 	switch (what) {
 	case IA_ID: return i + 1;
-	case IA_TYPE: return fr->clamped && fr->clamped[i] ? 2 : 1;
+	case IA_TYPE: return fr->fixed && fr->fixed[i] ? 2 : 1;
 	case IA_CONN: return fr->tri[i];
 	case IA_OFFSETS: return 3 * (i + 1);
 	case IA_CELLTYPES: return 5;   /* VTK_TRIANGLE */

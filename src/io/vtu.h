@@ -13,9 +13,9 @@
  * A snapshot as a VTK XML UnstructuredGrid in ASCII (.vtu), which ParaView
  * and VTK open: the particles' positions [mm] as Points, the lattice's
  * triangles (dc_sheet_triangles) as cells of type VTK_TRIANGLE, and as
- * point data id, type (1 free, 2 clamped), z and the dump's columns, each
- * value written with %.17g (the dump's digits); FieldData TimeValue (eps)
- * and step.  A run writes DIR/vtk/step_NNNNNN.vtu next to every snapshot
+ * point data id, type (1 free, 2 held by the support), z and the dump's
+ * columns, each value written with %.17g (the dump's digits); FieldData
+ * TimeValue (eps) and step.  A run writes DIR/vtk/step_NNNNNN.vtu next to every snapshot
  * and DIR/vtk/series.pvd, the ParaView collection of them with eps as
  * time, rewritten with every new one. */
 static const char dc_vtk_dir[] = "vtk";           /* DIR/vtk/ */
@@ -26,7 +26,7 @@ struct dc_vtu_frame {
 	double eps;                     /* its packing parameter (TimeValue) */
 	int n;                          /* particles */
 	const double *x;                /* 3n positions [mm] */
-	const unsigned char *clamped;   /* n, NULL: none */
+	const unsigned char *fixed;     /* n: the particles the support holds, NULL: none */
 	int ntri;                       /* triangles */
 	const int *tri;                 /* 3 ntri particle indices */
 	const struct dc_column *cols;   /* point data, n values each */

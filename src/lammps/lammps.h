@@ -22,12 +22,14 @@
 #include "dcone/sheet.h"
 
 /* Writes a LAMMPS data file (atom_style angle: atom-ID molecule-ID type x y
- * z) of sheet s at positions x (3n): atoms 1..n in dcone's particle order,
- * type 1 free and 2 clamped, both of mass `mass` [g]; bond type 1 for every
- * dcone bond (in dcone's order), angle type 1 for every collinear triplet
- * with the middle particle second; box = xlo xhi ylo yhi zlo zhi [mm], meant
- * for `boundary f f f`.  No coefficients: the deck sets them.  Atomic. */
-int dc_lammps_write_data(const char *path, const struct dc_sheet *s,
+ * z) of the sheet of support sup at positions x (3n): atoms 1..n in dcone's
+ * particle order, type 1 free and 2 the support's (its fixed mask: the
+ * clamped disk, the pinned circle), both of mass `mass` [g]; bond type 1
+ * for every dcone bond (in dcone's order), angle type 1 for every
+ * collinear triplet with the middle particle second; box = xlo xhi ylo yhi
+ * zlo zhi [mm], meant for `boundary f f f`.  No coefficients: the deck sets them.  Atomic. */
+struct dc_support;
+int dc_lammps_write_data(const char *path, const struct dc_support *sup,
                          const double *x, double mass, const double box[6],
                          char *err);
 
@@ -81,11 +83,12 @@ int dc_lammps_derive(const struct dc_params *p, const struct dc_sheet *s,
                      const struct dc_ring *ring, const struct dc_lammps_opts *o,
                      struct dc_lammps_derived *dv, char *err);
 
-/* Writes the input deck (atomic).  Every number it uses is an index
- * variable at its top, which `-var NAME VALUE` on lmp's command line
- * overrides. */
+/* Writes the input deck (atomic) of support sup's sheet: the support's
+ * atoms (type 2) are the group named as the support (clamp, pin), moved
+ * rigidly in z.  Every number it uses is an index variable at its top,
+ * which `-var NAME VALUE` on lmp's command line overrides. */
 int dc_lammps_write_deck(const char *path, const struct dc_params *p,
-                         const struct dc_sheet *s, const struct dc_ring *ring,
+                         const struct dc_support *sup, const struct dc_ring *ring,
                          const struct dc_lammps_opts *o,
                          const struct dc_lammps_derived *dv, char *err);
 

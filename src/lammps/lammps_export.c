@@ -35,7 +35,7 @@ void dc_lammps_opts_defaults(struct dc_lammps_opts *o)
 /* ---- data file ----------------------------------------------------------- */
 
 struct data_ctx {
-	const struct dc_sheet *s;
+	const struct dc_support *sup;
 	const double *x;
 	double mass;
 	const double *box;
@@ -44,21 +44,23 @@ struct data_ctx {
 static int write_data(FILE *f, const char *path, void *ctx, char *err)
 {
 	const struct data_ctx *c = ctx;
-	const struct dc_sheet *s = c->s;
+	const struct dc_support *sup = c->sup;
+	const struct dc_sheet *s = sup->sheet;
 	(void)path;
 	(void)err;
 
 	fprintf(f, "LAMMPS data file: dcone sheet, %d particles, %d bonds, %d triplets, "
-	        "%d clamped (dcone %s)\n\n", s->n, s->bonds.n, s->trip.n, s->n_clamped,
-	        dc_version());
+	        "%d %s (dcone %s)\n\n", s->n, s->bonds.n, s->trip.n, sup->n_fixed,
+	        sup->ops->held, dc_version());
 	fprintf(f, "%d atoms\n2 atom types\n%d bonds\n1 bond types\n%d angles\n"
 	        "1 angle types\n\n", s->n, s->bonds.n, s->trip.n);
 	fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n",
 	        c->box[0], c->box[1], c->box[2], c->box[3], c->box[4], c->box[5]);
-	fprintf(f, "Masses\n\n1 %.17g # free\n2 %.17g # clamped\n\n", c->mass, c->mass);
+	fprintf(f, "Masses\n\n1 %.17g # free\n2 %.17g # %s\n\n", c->mass, c->mass,
+	        sup->ops->held);
 	fprintf(f, "Atoms # angle\n\n");
 	for (int i = 0; i < s->n; i++)
-		fprintf(f, "%d 1 %d %.17g %.17g %.17g\n", i + 1, s->clamped[i] ? 2 : 1,
+		fprintf(f, "%d 1 %d %.17g %.17g %.17g\n", i + 1, sup->fixed[i] ? 2 : 1,
 		        c->x[3 * i], c->x[3 * i + 1], c->x[3 * i + 2]);
 	fprintf(f, "\nBonds\n\n");
 	for (int b = 0; b < s->bonds.n; b++)
@@ -70,10 +72,11 @@ static int write_data(FILE *f, const char *path, void *ctx, char *err)
 	return DC_OK;
 }
 
-int dc_lammps_write_data(const char *path, const struct dc_sheet *s,
+int dc_lammps_write_data(const char *path, const struct dc_support *sup,
                          const double *x, double mass, const double box[6],
                          char *err)
 {
+	const struct dc_sheet *s = sup->sheet;
 	for (int i = 0; i < 3 * s->n; i++) {
 		const int a = i % 3;
 		if (!isfinite(x[i]) || x[i] < box[2 * a] || x[i] > box[2 * a + 1]) {
@@ -87,7 +90,7 @@ int dc_lammps_write_data(const char *path, const struct dc_sheet *s,
 		snprintf(err, DC_ERRLEN, "cannot write %.300s: mass = %g g must be > 0", path, mass);
 		return DC_EINVAL;
 	}
-	struct data_ctx c = { s, x, mass, box };
+	struct data_ctx c = { sup, x, mass, box };
 	return dc_atomic_write(path, write_data, &c, err);
 }
 
@@ -174,6 +177,7 @@ int dc_lammps_derive(const struct dc_params *p, const struct dc_sheet *s,
 
 struct deck_ctx {
 	const struct dc_params *p;
+	const struct dc_support *sup;   /* its name is the group of its atoms (@G) */
 	const struct dc_sheet *s;
 	const struct dc_ring *ring;
 	const struct dc_lammps_opts *o;
@@ -202,7 +206,8 @@ static void var_s(FILE *f, const char *name, const char *v, const char *comment)
 	fprintf(f, "variable %-13s index %-24s # %s\n", name, v, comment);
 }
 
-/* The energy terms in the deck's lines: @E their columns (E_stretch
+/* The deck's lines: @G the support's group (its name: clamp), and the
+ * energy terms: @E their columns (E_stretch
  * E_bend ...), @$ the values of those columns in a print, @Q the LAMMPS
  * quantities they are, @V (a whole line) their definitions.  A term that
  * is off in this experiment (on[k] = 0: not bound, as the ring's contact
@@ -227,8 +232,9 @@ static void put_terms(FILE *f, char what, const unsigned char *on)
 	}
 }
 
-static void lines(FILE *f, const char *const *text, const unsigned char *on)
+static void lines(FILE *f, const char *const *text, const struct deck_ctx *dc)
 {
+	const unsigned char *on = dc->on;
 	for (; *text; text++) {
 		if (strcmp(*text, "@V") == 0) {
 			put_terms(f, 'V', on);
@@ -237,7 +243,10 @@ static void lines(FILE *f, const char *const *text, const unsigned char *on)
 		for (const char *c = *text; *c; c++) {
 			if (c[0] == '@' && (c[1] == 'E' || c[1] == '$' || c[1] == 'Q'))
 				put_terms(f, *++c, on);
-			else
+			else if (c[0] == '@' && c[1] == 'G') {
+				fputs(dc->sup->ops->name, f);
+				c++;
+			} else
 				fputc(*c, f);
 		}
 		fputc('\n', f);
@@ -272,10 +281,10 @@ static const char *const deck_usage[] = {
 	"#   fix's energy (fix_modify energy yes), so minimize and pe include it",
 	"#",
 	"# Protocols:",
-	"#   damped  fix nve on the free atoms, fix viscous gamma, the clamp moved up at",
+	"#   damped  fix nve on the free atoms, fix viscous gamma, the @G moved up at",
 	"#           pull_speed by fix move linear; md_steps = md_per_step * load_steps",
 	"#           MD steps take it to d_max",
-	"#   fire    for k = 0..load_steps: set the clamp to d = k dd (displace_atoms by",
+	"#   fire    for k = 0..load_steps: set the @G to d = k dd (displace_atoms by",
 	"#           dd), then minimize with min_style fire until the largest force on an",
 	"#           atom (min_modify norm max) is below ftol or max_iter iterations",
 	"#",
@@ -289,8 +298,8 @@ static const char *const deck_usage[] = {
 	"#                 iterations converged",
 	"#   snapshots/step_NNNNNN.dump  (fire) load steps 0, dump_steps, ..., load_steps",
 	"#   log.lammps    LAMMPS's log (thermo output)",
-	"# d is the clamp's height [mm], eps = d / (R_r - R_c), F = -(sum of the z forces",
-	"# on the clamp atoms) [N] (dcone's reaction dE/dd at equilibrium), energies",
+	"# d is the @G's height [mm], eps = d / (R_r - R_c), F = -(sum of the z forces",
+	"# on the @G atoms) [N] (dcone's reaction dE/dd at equilibrium), energies",
 	"# in mJ, residual the largest |f| on a free atom [N]; the dumps are LAMMPS",
 	"# text dumps that dcone's dump reader (dc_dump_read) and OVITO open.",
 	NULL
@@ -306,7 +315,7 @@ static const char *const deck_system[] = {
 	"read_data       ${data_file}",
 	"mass            * ${mass}",
 	"group           free type 1",
-	"group           clamp type 2",
+	"group           @G type 2",
 	NULL
 };
 
@@ -325,15 +334,15 @@ static const char *const deck_common[] = {
 	"",
 	"# ---- measurements ----------------------------------------------------------",
 	"# the forces before any constraint (fix hold of the fire protocol zeroes the",
-	"# clamp's), for the reaction on the clamp",
+	"# @G's), for the reaction on the @G",
 	"fix             fstore all store/force",
-	"compute         fclamp clamp reduce sum f_fstore[3]",
+	"compute         f@G @G reduce sum f_fstore[3]",
 	"compute         ncontact ringzone reduce sum v_ring_on",
 	"variable        fmag atom sqrt(fx*fx+fy*fy+fz*fz)",
 	"compute         fres free reduce max v_fmag",
-	"variable        d equal xcm(clamp,z)",
+	"variable        d equal xcm(@G,z)",
 	"variable        eps equal v_d/${span}",
-	"variable        F equal -c_fclamp",
+	"variable        F equal -c_f@G",
 	"@V",
 	"variable        n_contact equal c_ncontact",
 	"variable        residual equal c_fres",
@@ -348,7 +357,7 @@ static const char *const deck_common[] = {
 	"label           damped",
 	"fix             integrate free nve",
 	"fix             damp free viscous ${gamma}",
-	"fix             pull clamp move linear 0.0 0.0 ${pull_speed}",
+	"fix             pull @G move linear 0.0 0.0 ${pull_speed}",
 	"fix             table all print ${md_per_step} \"$(step) $(time:%.10g) "
 	"$(v_d:%.17g) $(v_eps:%.17g) $(v_F:%.17g) @$ "
 	"$(v_n_contact:%.0f) $(v_residual:%.10g) $(ke:%.10g)\" &",
@@ -363,7 +372,7 @@ static const char *const deck_common[] = {
 	"",
 	"# ---- quasi-static load steps relaxed by FIRE ---------------------------------",
 	"label           fire",
-	"fix             hold clamp setforce 0.0 0.0 0.0",
+	"fix             hold @G setforce 0.0 0.0 0.0",
 	"min_style       fire",
 	"min_modify      norm max",
 	"thermo          ${fire_thermo}",
@@ -375,7 +384,7 @@ static const char *const deck_common[] = {
 	"variable        k loop 0 ${load_steps}",
 	"label           fire_step",
 	"variable        kk equal ${k}",
-	"if \"${k} > 0\" then \"displace_atoms clamp move 0.0 0.0 ${dd} units box\"",
+	"if \"${k} > 0\" then \"displace_atoms @G move 0.0 0.0 ${dd} units box\"",
 	"variable        it0 equal $(step)",
 	"minimize        0.0 ${ftol} ${max_iter} ${max_eval}",
 	"variable        conv equal v_residual<=${ftol}",
@@ -405,7 +414,6 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 {
 	const struct deck_ctx *c = ctx;
 	const struct dc_params *p = c->p;
-	const unsigned char *on = c->on;   /* the rest are columns of 0 */
 	const struct dc_sheet *s = c->s;
 	const struct dc_lammps_derived *dv = c->dv;
 	(void)path;
@@ -413,11 +421,11 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 
 	fprintf(f, "# in.dcone: dcone's experiment in LAMMPS (written by dcone %s "
 	        "export-lammps)\n", dc_version());
-	fprintf(f, "#\n# The sheet, clamped at its centre, is pulled up through a rigid ring.\n"
-	        "# %s: %d particles (%d clamped, type 2; the rest type 1), %d bonds,\n"
-	        "# %d collinear triplets, as dcone builds them.\n",
-	        c->o->data_name, s->n, s->n_clamped, s->bonds.n, s->trip.n);
-	lines(f, deck_usage, on);
+	fprintf(f, "#\n# The sheet, %s, is pulled up through a rigid ring.\n"
+	        "# %s: %d particles (%d %s, type 2; the rest type 1), %d bonds,\n"
+	        "# %d collinear triplets, as dcone builds them.\n", c->sup->ops->how,
+	        c->o->data_name, s->n, c->sup->n_fixed, c->sup->ops->held, s->bonds.n, s->trip.n);
+	lines(f, deck_usage, c);
 	fprintf(f, "#\n# The dcone parameters it was exported from (dcone run's case.ini):\n");
 	for (int i = 0; i < dc_params_count(); i++) {
 		char val[64];
@@ -437,7 +445,9 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 	terms_part(c, DC_TERM_LAMMPS_VARS, f);
 	fprintf(f, "# load\n");
 	var_d(f, "span", dv->span, "R_r - R_c [mm]: eps = d / span");
-	var_d(f, "d_max", dv->d_max, "eps_max span: the final clamp height [mm]");
+	char note[96];
+	snprintf(note, sizeof note, "eps_max span: the final %s height [mm]", c->sup->ops->name);
+	var_d(f, "d_max", dv->d_max, note);
 	var_l(f, "load_steps", p->steps, "dcone's steps");
 	var_d(f, "dd", dv->dd, "d_max / load_steps [mm]");
 	if (c->o->density > 0)
@@ -452,7 +462,8 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 	var_d(f, "comm_cutoff", dv->comm_cutoff, "ghost-atom cutoff, 3 q0 [mm]");
 	var_d(f, "skin", dv->skin, "neighbour skin, q0/2 [mm]");
 	fprintf(f, "# damped protocol\n");
-	var_d(f, "pull_speed", dv->pull_speed, "clamp speed [mm/ms = m/s]");
+	snprintf(note, sizeof note, "%s speed [mm/ms = m/s]", c->sup->ops->name);
+	var_d(f, "pull_speed", dv->pull_speed, note);
 	var_d(f, "gamma", dv->gamma, "fix viscous [g/ms] = mass / damping time");
 	fprintf(f, "#   (damping time m/gamma = %.6g ms)\n", dv->mass / dv->gamma);
 	var_l(f, "md_per_step", dv->md_per_step, "MD steps per load step dd: table rows");
@@ -466,20 +477,21 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 	var_l(f, "dump_steps", p->dump_every > 0 ? p->dump_every : p->steps,
 	      "load steps between snapshots");
 
-	lines(f, deck_system, on);
+	lines(f, deck_system, c);
 	terms_part(c, DC_TERM_LAMMPS_STYLE, f);
-	lines(f, deck_system_end, on);
+	lines(f, deck_system_end, c);
 	terms_part(c, DC_TERM_LAMMPS_FIX, f);
-	lines(f, deck_common, on);
+	lines(f, deck_common, c);
 	return DC_OK;
 }
 
 int dc_lammps_write_deck(const char *path, const struct dc_params *p,
-                         const struct dc_sheet *s, const struct dc_ring *ring,
+                         const struct dc_support *sup, const struct dc_ring *ring,
                          const struct dc_lammps_opts *o,
                          const struct dc_lammps_derived *dv, char *err)
 {
-	struct deck_ctx c = { p, s, ring, o, dv, .nt = 0 };
+	const struct dc_sheet *s = sup->sheet;
+	struct deck_ctx c = { p, sup, s, ring, o, dv, .nt = 0 };
 	const struct dc_term_src src = { s, ring, p };
 	c.nt = dc_terms_bind(&src, c.t);
 	memset(c.on, 0, sizeof c.on);
@@ -508,9 +520,9 @@ int dc_lammps_export(const char *dir, const struct dc_setup *su,
 		snprintf(err, DC_ERRLEN, "directory name too long: %.300s", dir);
 		return DC_EINVAL;
 	}
-	rc = dc_lammps_write_data(path, s, su->x, dv.mass, dv.box, err);
+	rc = dc_lammps_write_data(path, &su->support, su->x, dv.mass, dv.box, err);
 	if (rc != DC_OK)
 		return rc;
 	snprintf(path, sizeof path, "%s/%s", dir, dc_lammps_deck_file);
-	return dc_lammps_write_deck(path, p, s, ring, o, &dv, err);
+	return dc_lammps_write_deck(path, p, &su->support, ring, o, &dv, err);
 }

@@ -18,7 +18,7 @@
 static const char *const law_names[] = { "hooke", "hertz", NULL };
 static const char *const solver_names[] = { "newton", "fire", NULL };
 static const char *const on_fail_names[] = { "continue", "stop", NULL };
-static const char *const support_names[] = { "clamp", NULL };
+static const char *const support_names[] = { "clamp", "pin", NULL };
 static const char *const protocol_names[] = { "quasistatic", "damped", NULL };
 static const char *const predictor_names[] = { "guarded", "secant", NULL };
 static const char *const cone_angle_names[] = { "ring", "sheet", NULL };
@@ -28,7 +28,7 @@ static const char *const off_on_names[] = { "off", "on", NULL };
 _Static_assert(DC_CONTACT_HOOKE == 0 && DC_CONTACT_HERTZ == 1, "law_names order");
 _Static_assert(DC_SOLVER_NEWTON == 0 && DC_SOLVER_FIRE == 1, "solver_names order");
 _Static_assert(DC_ON_FAIL_CONTINUE == 0 && DC_ON_FAIL_STOP == 1, "on_fail_names order");
-_Static_assert(DC_SUPPORT_CLAMP == 0, "support_names order");
+_Static_assert(DC_SUPPORT_CLAMP == 0 && DC_SUPPORT_PIN == 1, "support_names order");
 _Static_assert(DC_PROTOCOL_QUASISTATIC == 0 && DC_PROTOCOL_DAMPED == 1, "protocol_names order");
 _Static_assert(DC_PREDICTOR_GUARDED == 0 && DC_PREDICTOR_SECANT == 1, "predictor_names order");
 _Static_assert(DC_CONE_ANGLE_RING == 0 && DC_CONE_ANGLE_SHEET == 1, "cone_angle_names order");
@@ -614,6 +614,14 @@ static int check_sizes(const struct dc_params *p, const struct dc_params_prov *p
 		              "R_c + offset = %.15g + %.15g = %.6g must be smaller than R_r = %.15g, "
 		              "or the clamp cannot pass through the ring",
 		              p->R_c, p->offset, p->R_c + p->offset, p->R_r);
+	/* The pin holds the particles within q0/2 of the circle r = R_c
+	 * (src/support/pin.c): a ring, with the centre free, only if R_c >
+	 * q0/2 (the lattice's 1e-9 q0 slack aside). */
+	if (p->support == DC_SUPPORT_PIN && !(p->R_c > (0.5 + 1e-9) * p->q0))
+		return refuse(err, prov, ROWS(DC_ROW_R_c, DC_ROW_q0, DC_ROW_support),
+		              "R_c = %.15g must exceed q0/2 = %.6g for support = pin: the pinned "
+		              "circle r = R_c (its particles within q0/2) would hold the centre "
+		              "particle, not a ring around a free centre", p->R_c, 0.5 * p->q0);
 	return DC_OK;
 }
 

@@ -28,6 +28,9 @@ enum { RING_NU = 160, RING_NV = 10, CLAMP_NSEG = 72 };
 /* Points on each of the two circles whose projection sets a view's window. */
 enum { WINDOW_NSEG = 90 };
 static const double clamp_height = 0.08;
+/* The pinned circle's tube radius drawn, in lattice spacings (its particles
+ * lie within q0/2 of the circle). */
+static const double pin_tube = 0.35;
 /* Colours of the ring and the clamp (RGB in [0, 1]); ambient and diffuse
  * parts of the shading. */
 static const double ring_rgb[3] = { 0.78, 0.78, 0.80 }, clamp_rgb[3] = { 0.30, 0.30, 0.34 };
@@ -38,18 +41,21 @@ enum { FILL_COLOUR = 14 };
  * labels are in the rest. */
 static const double view_share = 0.82;
 
-int dc_scene_init(struct dc_scene *sc, const struct dc_sheet *s, const struct dc_ring *r,
+int dc_scene_init(struct dc_scene *sc, const struct dc_support *sup, const struct dc_ring *r,
                   double lip, char *err)
 {
+	const struct dc_sheet *s = sup->sheet;
+	const unsigned char *fx = sup->fixed;
 	int *all = NULL, nall = 0;
 	memset(sc, 0, sizeof *sc);
 	int rc = dc_sheet_triangles(s, &all, &nall, err);
 	if (rc != DC_OK)
 		return rc;
+	sc->shape = sup->ops->shape;
 	int k = 0;
 	for (int t = 0; t < nall; t++) {
 		const int *v = all + 3 * t;
-		if (s->clamped[v[0]] && s->clamped[v[1]] && s->clamped[v[2]])
+		if (sc->shape == DC_SUPPORT_SHAPE_DISK && fx[v[0]] && fx[v[1]] && fx[v[2]])
 			continue;
 		memmove(all + 3 * k, v, 3 * sizeof *v);
 		k++;
@@ -57,11 +63,12 @@ int dc_scene_init(struct dc_scene *sc, const struct dc_sheet *s, const struct dc
 	sc->n = s->n;
 	sc->tri = all;
 	sc->ntri = k;
-	sc->clamped = s->clamped;
+	sc->fixed = fx;
 	sc->R_t = r->R_t;
 	sc->z_t = r->z_t;
 	sc->lip = lip > 0 ? lip : 0.5 * s->p.q0;
-	sc->R_clamp = s->p.R_c > 0 ? s->p.R_c : s->p.q0;
+	sc->R_support = s->p.R_c > 0 ? s->p.R_c : s->p.q0;
+	sc->tube = pin_tube * s->p.q0;
 	return DC_OK;
 }
 
@@ -238,7 +245,10 @@ static void add_poly(struct builder *b, int nv, const double (*p)[3], const doub
 	b->depth[k] = project(b->f, cen, &sx, &sy);
 }
 
-static void add_ring(struct builder *b, const struct dc_scene *sc)
+/* A torus about the vertical axis through (cx, cy): centre-line radius R
+ * at height z, tube radius tube. */
+static void add_torus(struct builder *b, double cx, double cy, double z, double R, double tube,
+                      const double rgb[3])
 {
 	for (int i = 0; i < RING_NU; i++)
 		for (int j = 0; j < RING_NV; j++) {
@@ -246,34 +256,48 @@ static void add_ring(struct builder *b, const struct dc_scene *sc)
 			for (int c = 0; c < 4; c++) {
 				double a = 2.0 * M_PI * (i + (c == 1 || c == 2)) / RING_NU;
 				double t = 2.0 * M_PI * (j + (c >= 2)) / RING_NV;
-				double rho = sc->R_t + sc->lip * cos(t);
-				p[c][0] = rho * cos(a);
-				p[c][1] = rho * sin(a);
-				p[c][2] = sc->z_t + sc->lip * sin(t);
+				double rho = R + tube * cos(t);
+				p[c][0] = cx + rho * cos(a);
+				p[c][1] = cy + rho * sin(a);
+				p[c][2] = z + tube * sin(t);
 			}
-			add_poly(b, 4, (const double (*)[3])p, ring_rgb);
+			add_poly(b, 4, (const double (*)[3])p, rgb);
 		}
 }
 
-/* The clamp: a disk of radius R_clamp about the clamped particles'
- * centroid, clamp_height R_clamp above their mean height, and its
- * rim down to that height (the half below the sheet is hidden by it). */
-static void add_clamp(struct builder *b, const struct dc_scene *sc, const double *x)
+/* The support's particles' centroid (finite positions only) into cen;
+ * 0 if there is none. */
+static int support_centroid(const struct dc_scene *sc, const double *x, double cen[3])
 {
-	double cen[3] = { 0, 0, 0 };
 	int m = 0;
+	cen[0] = cen[1] = cen[2] = 0;
 	for (int i = 0; i < sc->n; i++)
-		if (sc->clamped[i] && isfinite(x[3 * i]) && isfinite(x[3 * i + 1]) &&
+		if (sc->fixed[i] && isfinite(x[3 * i]) && isfinite(x[3 * i + 1]) &&
 		    isfinite(x[3 * i + 2])) {
 			for (int c = 0; c < 3; c++)
 				cen[c] += x[3 * i + c];
 			m++;
 		}
-	if (m == 0)
-		return;
-	for (int c = 0; c < 3; c++)
+	for (int c = 0; m > 0 && c < 3; c++)
 		cen[c] /= m;
-	const double R = sc->R_clamp, top = cen[2] + clamp_height * R;
+	return m > 0;
+}
+
+/* The support.  The clamp: a disk of radius R_support about the clamped
+ * particles' centroid, clamp_height R_support above their mean height,
+ * and its rim down to that height (the half below the sheet is hidden by
+ * it).  The pin: a thin torus along the pinned circle at the pinned
+ * particles' mean height. */
+static void add_support(struct builder *b, const struct dc_scene *sc, const double *x)
+{
+	double cen[3];
+	if (sc->shape == DC_SUPPORT_SHAPE_NONE || !support_centroid(sc, x, cen))
+		return;
+	if (sc->shape == DC_SUPPORT_SHAPE_CIRCLE) {
+		add_torus(b, cen[0], cen[1], cen[2], sc->R_support, sc->tube, clamp_rgb);
+		return;
+	}
+	const double R = sc->R_support, top = cen[2] + clamp_height * R;
 	for (int s = 0; s < CLAMP_NSEG; s++) {
 		double c0 = cos(2.0 * M_PI * s / CLAMP_NSEG), s0 = sin(2.0 * M_PI * s / CLAMP_NSEG);
 		double c1 = cos(2.0 * M_PI * (s + 1) / CLAMP_NSEG);
@@ -333,7 +357,8 @@ int dc_view_build(struct dc_view *v, const struct dc_scene *sc, const struct dc_
                   const double box[6], char *err)
 {
 	memset(v, 0, sizeof *v);
-	const size_t cap = (size_t)sc->ntri + (size_t)RING_NU * RING_NV + 2 * CLAMP_NSEG;
+	/* the sheet, the ring and the support (at most a torus like the ring) */
+	const size_t cap = (size_t)sc->ntri + 2 * (size_t)RING_NU * RING_NV + 2 * CLAMP_NSEG;
 	v->order = malloc(cap * sizeof *v->order);
 	v->nv = malloc(cap * sizeof *v->nv);
 	v->px = malloc(4 * cap * sizeof *v->px);
@@ -352,8 +377,8 @@ int dc_view_build(struct dc_view *v, const struct dc_scene *sc, const struct dc_
 	camera_frame(cam, box, &f);
 	struct builder b = { v, &f, depth };
 	add_sheet(&b, sc, x, c, s);
-	add_ring(&b, sc);
-	add_clamp(&b, sc, x);
+	add_torus(&b, 0.0, 0.0, sc->z_t, sc->R_t, sc->lip, ring_rgb);
+	add_support(&b, sc, x);
 	for (int k = 0; k < v->npoly; k++)
 		key[k] = (struct depth_key){ depth[k], k };
 	qsort(key, (size_t)v->npoly, sizeof *key, far_first);
@@ -498,9 +523,11 @@ int dc_plot_sheet3d(const char *path, const struct dc_scene *sc, const struct dc
 	return rc;
 }
 
-int dc_plot_sheet3d_states(const char *path, const struct dc_sheet *s, const struct dc_ring *r,
-                           const struct dc_plot_state *st, int nstate, char *err)
+int dc_plot_sheet3d_states(const char *path, const struct dc_support *sup,
+                           const struct dc_ring *r, const struct dc_plot_state *st,
+                           int nstate, char *err)
 {
+	const struct dc_sheet *s = sup->sheet;
 	enum { NMAX = 8 };
 	struct dc_view_state vs[NMAX];
 	struct dc_scene sc;
@@ -513,7 +540,7 @@ int dc_plot_sheet3d_states(const char *path, const struct dc_sheet *s, const str
 		dc_scale_grow(&scale[k], s->n, st[k].x + 2, 3);
 		dc_scale_finish(&scale[k]);
 	}
-	int rc = dc_scene_init(&sc, s, r, 0.9 * r->reach, err);
+	int rc = dc_scene_init(&sc, sup, r, 0.9 * r->reach, err);
 	if (rc != DC_OK)
 		return rc;
 	rc = dc_plot_sheet3d(path, &sc, &dc_camera_oblique, vs, nstate, scale, err);

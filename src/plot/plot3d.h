@@ -1,7 +1,7 @@
 /* A 3-D view of the sheet (src/plot/plot3d.c): its lattice triangles in
  * perspective, shaded, coloured by height or by a field, with the ring (a
- * torus) and the clamp (a short cylinder), as the paper's figures show the
- * sheet.  Drawn with PLplot after a projection of its own: the polygons
+ * torus) and the support (the clamp a short cylinder, the pinned circle a
+ * thin torus), as the paper's figures show the sheet.  Drawn with PLplot after a projection of its own: the polygons
  * are projected, sorted far to near and filled in that order (the
  * painter's algorithm), each with the colour of its field scaled by a
  * Lambert term of its normal against a light above the camera. */
@@ -11,24 +11,29 @@
 #include "dcone/analysis.h"
 #include "dcone/ring.h"
 #include "dcone/sheet.h"
+#include "support/support.h"
 
 /* What is drawn besides the positions: built once per sheet. */
 struct dc_scene {
 	int n;                        /* particles */
 	int ntri;
 	int *tri;                     /* 3 ntri particle indices: the lattice triangles
-	                                 with a vertex that is not clamped (the clamp
-	                                 covers the others) */
-	const unsigned char *clamped; /* n, the sheet's */
+	                                 (under a clamp, those with a vertex that is not
+	                                 clamped: the clamp covers the others) */
+	const unsigned char *fixed;   /* n, the support's */
 	double R_t, z_t, lip;         /* the ring: centre-line radius and height, tube
 	                                 radius drawn [mm] */
-	double R_clamp;               /* radius of the clamp drawn [mm] */
+	enum dc_support_shape shape;  /* how the support is drawn */
+	double R_support;             /* radius of the clamp's disk or the pinned
+	                                 circle drawn [mm] */
+	double tube;                  /* the pinned circle's tube radius drawn [mm] */
 };
 
-/* For sheet s (its triangles: dc_sheet_triangles, those with a free
- * vertex), ring r drawn with tube radius lip [mm]; s must outlive sc.  R_clamp: R_c, or q0 where R_c is 0 (the centre
- * particle). */
-int dc_scene_init(struct dc_scene *sc, const struct dc_sheet *s, const struct dc_ring *r,
+/* For the sheet of support sup (its triangles: dc_sheet_triangles, those
+ * with a free vertex under a clamp), ring r drawn with tube radius lip
+ * [mm]; sup and its sheet must outlive sc.  R_support: R_c, or q0 where
+ * R_c is 0 (the centre particle). */
+int dc_scene_init(struct dc_scene *sc, const struct dc_support *sup, const struct dc_ring *r,
                   double lip, char *err);
 void dc_scene_free(struct dc_scene *sc);
 
@@ -110,9 +115,11 @@ int dc_plot_sheet3d(const char *path, const struct dc_scene *sc, const struct dc
  * cones of the end many mm), in one box, seen
  * obliquely (dc_camera_oblique); the ring r drawn where the sheet touches
  * it (its reach, a tenth thinner so that the sheet lying on it covers
- * it), the clamp at the clamped particles. */
+ * it), the support at its particles (sup: the set-up's, its sheet the
+ * states'). */
 struct dc_plot_state;
-int dc_plot_sheet3d_states(const char *path, const struct dc_sheet *s, const struct dc_ring *r,
-                           const struct dc_plot_state *st, int nstate, char *err);
+int dc_plot_sheet3d_states(const char *path, const struct dc_support *sup,
+                           const struct dc_ring *r, const struct dc_plot_state *st,
+                           int nstate, char *err);
 
 #endif /* DCONE_PLOT3D_H */

@@ -68,6 +68,7 @@ static int damped_create(void **state, const struct dc_protocol_env *env, char *
 	m->md.dt = dd / (p->pull_speed * (double)m->md_per_step);
 	m->md.mass = p->md_mass;
 	m->md.gamma = p->md_damping;
+	m->md.support = &env->su->support;   /* moves its particles at every MD step */
 	if (dc_experiment_hold_step(p) >= 0) {
 		double nh = ceil(p->hold_time / m->md.dt * (1.0 - 1e-12));
 		if (!(nh < 1e15)) {

@@ -386,7 +386,7 @@ static int movie_open(struct movie *M, char *err)
 	M->F_hi += 0.05 * (M->F_hi - M->F_lo);
 	M->e_lo = fmin(M->e_lo, 0.0);
 	M->e_hi += 0.03 * (M->e_hi - M->e_lo);   /* room for the marker at the end */
-	rc = dc_scene_init(&M->scene, s, &M->obs.ob.ring, 0.9 * M->obs.ob.ring.reach, err);
+	rc = dc_scene_init(&M->scene, &M->su.support, &M->obs.ob.ring, 0.9 * M->obs.ob.ring.reach, err);
 	if (rc != DC_OK)
 		return rc;
 	M->scene_ready = 1;

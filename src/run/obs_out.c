@@ -65,6 +65,7 @@ int dc_obs_out_init(struct dc_obs_out *o, const struct dc_setup *su, int cap, ch
 	const struct dc_observe_opts oo = { p->cone_touch, p->cone_angle };
 	memset(o, 0, sizeof *o);
 	o->sheet = s;
+	o->support = &su->support;
 	o->R_r = ring->R_t - ring->reach;
 	o->steps = dc_experiment_last_step(p) + 1;
 	int rc = dc_observer_init(&o->ob, s, ring, &oo, err);
@@ -449,7 +450,7 @@ int dc_obs_out_write_figures(struct dc_obs_out *o, const char *dir, const struct
 			/* PNG whatever the format: the 3-D view is drawn as an image */
 			snprintf(path, sizeof path, "%s/%s/%s.png", dir, figures_dir,
 			         figure_name[FIG_SHEET3D]);
-			rc = dc_plot_sheet3d_states(path, o->sheet, &o->ob.ring, ph, ns, err);
+			rc = dc_plot_sheet3d_states(path, o->support, &o->ob.ring, ph, ns, err);
 		}
 		if (rc == DC_OK && scripts)
 			rc = write_script(o, dir, FIG_SHEET3D, "sheet3d", st, label, ns, NULL, err);

@@ -13,9 +13,11 @@
 
 struct dc_provenance;
 struct dc_setup;
+struct dc_support;
 
 struct dc_obs_out {
 	const struct dc_sheet *sheet;
+	const struct dc_support *support;   /* the set-up's: the 3-D view draws it */
 	double R_r;                  /* the ring's innermost radius, drawn in the figures [mm] */
 	int steps;                   /* rows a run of these parameters has (last step + 1):
 	                                what dc_obs_out_load reads at most */

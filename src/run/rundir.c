@@ -29,6 +29,7 @@
 #include "dcone/rundir.h"
 #include "terms/term.h"
 #include "protocol/protocol.h"
+#include "setup/setup.h"
 
 /* The files a run writes, relative to DIR: paths are built from this list
  * and mode FORCE clears exactly these (and the numbered files below). */
@@ -286,7 +287,8 @@ static int write_vtu(struct dc_rundir *r, int step, const double *x,
 	while (k >= 0 && r->rows[k].step != step)
 		k--;
 	const struct dc_vtu_frame fr = { step, k >= 0 ? r->rows[k].eps : NAN, s->n, x,
-	                                 s->clamped, r->ntri, r->tri, cols, ncols };
+	                                 dc_experiment_setup(r->ex)->support.fixed, r->ntri,
+	                                 r->tri, cols, ncols };
 	snprintf(path, sizeof path, "%s/%s", r->dir, dc_vtk_dir);
 	int rc = dc_io_mkdir(path, err);   /* also for a resume that restores */
 	if (rc == DC_OK)
@@ -361,7 +363,8 @@ static int write_snapshot_of(struct dc_rundir *r, int step, const double *x, cha
 	};
 	for (size_t c = 0; c < sizeof more / sizeof more[0]; c++)
 		cols[ncols++] = more[c];
-	rc = dc_dump_write(path, step, n, x, s->clamped, NULL, cols, ncols, err);
+	rc = dc_dump_write(path, step, n, x, dc_experiment_setup(r->ex)->support.fixed, NULL,
+	                   cols, ncols, err);
 	if (rc == DC_OK && r->p.vtk)
 		rc = write_vtu(r, step, x, cols, ncols, err);
 	if (rc == DC_OK)
@@ -1029,7 +1032,8 @@ static int open_dir(struct dc_rundir *r, char *err)
 		rc = dc_params_write_ini(r->path[RF_CASE], &r->p, r->prov, err);
 	if (rc == DC_OK)
 		rc = dc_params_write_json(r->path[RF_JSON], &r->p, dc_experiment_sheet(r->ex),
-		                          &r->pv_run, err);
+		                          dc_experiment_setup(r->ex)->support.n_fixed, &r->pv_run,
+		                          err);
 	if (rc == DC_OK)
 		rc = dc_log_open(&r->log, r->dir, err);
 	return rc;
@@ -1063,8 +1067,9 @@ static void log_start(struct dc_rundir *r)
 		dc_params_source(r->prov, i, src, sizeof src);
 		dc_log_printf(r->log, "  %s = %s (%s)", dc_params_info(i)->key, val, src);
 	}
-	dc_log_printf(r->log, "sheet: %d particles, %d bonds, %d triplets, %d clamped", s->n,
-	              s->bonds.n, s->trip.n, s->n_clamped);
+	const struct dc_support *sup = &dc_experiment_setup(r->ex)->support;
+	dc_log_printf(r->log, "sheet: %d particles, %d bonds, %d triplets, %d %s", s->n,
+	              s->bonds.n, s->trip.n, sup->n_fixed, sup->ops->held);
 	for (int k = 0; k < r->nnotes; k++)
 		dc_log_printf(r->log, "%s", r->notes[k]);
 }

@@ -4,12 +4,14 @@
  * array therefore carries that term from one step into the next, and the
  * state of a run is (x, v, f), not (x, v).  The updates run on the threads
  * the forces use (dc_model_eval_threads); each particle's update is the
- * same whatever the threads. */
+ * same whatever the threads.  The support places the constrained particles
+ * at each step's load (dc_md_opts.support). */
 #include <math.h>
 #include <stdio.h>
 
 #include "dcone/dcone.h"
 #include "solve/minimize.h"
+#include "support/support.h"
 
 double dc_md_kinetic(const struct dc_model *m, double mass, const double *v)
 {
@@ -43,6 +45,7 @@ int dc_md_run(const struct dc_model *m, const struct dc_md_opts *o, long nsteps,
 	}
 	const int n = m->sheet->n;
 	const unsigned char *fixed = m->fixed;
+	const struct dc_support *sup = o->support;
 	const double h = 0.5 * o->dt / o->mass;   /* (dt/2)/m */
 	const double dt = o->dt, gm = o->gamma * o->mass;
 	double fmax2 = 0.0;
@@ -57,7 +60,8 @@ int dc_md_run(const struct dc_model *m, const struct dc_md_opts *o, long nsteps,
 		for (int i = 0; i < n; i++) {
 			double *xi = x + 3 * i;
 			if (fixed && fixed[i]) {
-				xi[2] = z;
+				if (!sup)
+					xi[2] = z;
 				continue;
 			}
 			double *vi = v + 3 * i;
@@ -67,6 +71,8 @@ int dc_md_run(const struct dc_model *m, const struct dc_md_opts *o, long nsteps,
 				xi[c] += dt * vi[c];
 			}
 		}
+		if (sup)
+			dc_support_place(sup, z, x);
 		rc = dc_model_eval(m, x, f, &e);
 		if (rc != DC_OK)
 			return rc;

@@ -124,12 +124,18 @@ int dc_fire_minimize(const struct dc_model *m, double *x,
  * m gamma), added after the force evaluation with the half-step velocity,
  * as LAMMPS's post_force does:
  *   v += (dt/2) f/m;  x += dt v;  f = -dE/dx(x) - gamma m v;  v += (dt/2) f/m
- * The constrained particles move rigidly in z (their x, y and v are left as
- * they are).  Units: mm, g, ms (forces N, energies mJ). */
+ * The constrained particles are placed by the support at each step's load
+ * (their v is left as it is).  Units: mm, g, ms (forces N, energies mJ). */
+struct dc_support;
+
 struct dc_md_opts {
 	double dt;           /* time step [ms] */
 	double mass;         /* mass of every particle [g] */
 	double gamma;        /* damping rate [1/ms]; 0: none (energy conserving) */
+	/* places the constrained particles (m->fixed, its mask) at each step's
+	 * load (dc_support_place); NULL: their z is set to the load, their x
+	 * and y left */
+	const struct dc_support *support;
 };
 
 struct dc_md_result {
@@ -148,9 +154,9 @@ int dc_md_start(const struct dc_model *m, const double *x, double *f,
  * the forces the last step (or dc_md_start) left, and on return those of
  * the final step: on the free particles the conservative force plus the
  * viscous one, on the constrained particles the conservative force (their
- * reaction).  The constrained particles' z goes from z_from to z_to in
- * nsteps equal increments (step j at z_from + (z_to - z_from) j / nsteps,
- * so exactly z_to at the end).  No allocation.  Returns DC_OK, or
+ * reaction).  The load goes from z_from to z_to in nsteps equal
+ * increments (step j at z_from + (z_to - z_from) j / nsteps, so exactly
+ * z_to at the end), the constrained particles placed at it (o->support).  No allocation.  Returns DC_OK, or
  * DC_EINVAL for bad options. */
 int dc_md_run(const struct dc_model *m, const struct dc_md_opts *o, long nsteps,
               double z_from, double z_to, double *x, double *v, double *f,

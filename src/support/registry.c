@@ -8,7 +8,8 @@
 /* Every support, by the name of its ops table dc_support_NAME (src/support/NAME.c);
  * the parameter `support` names it (its names: src/params/params.c). */
 #define DC_SUPPORTS(X) \
-	X(clamp)
+	X(clamp) \
+	X(pin)
 
 #define DECLARE(name) extern const struct dc_support_ops dc_support_##name;
 #define LIST(name) &dc_support_##name,
@@ -36,9 +37,13 @@ int dc_support_init(struct dc_support *s, const char *name, const struct dc_shee
 	s->off[0] = off[0];
 	s->off[1] = off[1];
 	int rc = ops->init(s, p, err);
-	if (rc != DC_OK)
+	if (rc != DC_OK) {
 		s->ops = NULL;
-	return rc;
+		return rc;
+	}
+	for (int i = 0; i < sheet->n; i++)
+		s->n_fixed += s->fixed[i] != 0;
+	return DC_OK;
 }
 
 int dc_support_init_of(struct dc_support *s, const struct dc_params *p, const struct dc_sheet *sheet,

@@ -6,10 +6,16 @@
  * (src/support/NAME.c), each an ops table listed once in
  * src/support/registry.c; a run's support is looked up by its name.
  *
- * The constrained particles' positions are written by the support only
- * where a protocol places them (its predictor, the bisection's probes, the
- * flat sheet); the damped integrator (src/solve/damped.c) moves them
- * rigidly along z between two loads, as the clamp does. */
+ * The constrained particles' positions are written by the support alone,
+ * through place: where a protocol puts them (its predictor, the
+ * bisection's probes, the flat sheet) and at every time step of the damped
+ * integrator (src/solve/damped.c, dc_md_opts.support), so a support that
+ * moves them otherwise than the clamp is moved right under every protocol.
+ *
+ * Every consumer of "which particles are constrained" (the model, the
+ * snapshots' and the LAMMPS files' type column, the VTU files, the 3-D
+ * view, params.json, the binding API) reads fixed, never the lattice's
+ * clamped disk. */
 #ifndef DCONE_SUPPORT_H
 #define DCONE_SUPPORT_H
 
@@ -18,8 +24,18 @@
 
 struct dc_support;
 
+/* What a support holds, as the figures draw it (src/plot/plot3d.c). */
+enum dc_support_shape {
+	DC_SUPPORT_SHAPE_NONE = 0,   /* nothing drawn */
+	DC_SUPPORT_SHAPE_DISK,       /* the disk r <= R_c (R_c = 0: about one q0) */
+	DC_SUPPORT_SHAPE_CIRCLE,     /* the circle r = R_c */
+};
+
 struct dc_support_ops {
-	const char *name;
+	const char *name;     /* the value of the parameter; the LAMMPS group's name */
+	const char *held;     /* what the outputs call the fixed particles: "clamped" */
+	const char *how;      /* the sheet "clamped at its centre": how it is held */
+	enum dc_support_shape shape;
 	/* Sets s->fixed (s->sheet and s->off are set); may set s->data. */
 	int (*init)(struct dc_support *s, const struct dc_params *p, char *err);
 	void (*release)(struct dc_support *s);           /* NULL: nothing to free */
@@ -36,6 +52,7 @@ struct dc_support {
 	const struct dc_sheet *sheet;
 	double off[2];                  /* sheet centre in the ring frame [mm] */
 	const unsigned char *fixed;     /* n: 1 for the constrained particles */
+	int n_fixed;                    /* how many (dc_support_init counts them) */
 	void *data;                     /* the implementation's own */
 };
 
@@ -48,6 +65,14 @@ int dc_support_init(struct dc_support *s, const char *name, const struct dc_shee
 int dc_support_init_of(struct dc_support *s, const struct dc_params *p, const struct dc_sheet *sheet,
                        const double off[2], char *err);
 void dc_support_free(struct dc_support *s);
+
+/* The parts of a support that moves its fixed particles rigidly with the
+ * load (clamp.c, pin.c; rigid.c): each at its reference position in plane
+ * (plus the offset) and at z = d; the reaction dE/dd = -sum of their f_z
+ * [N]; the load: their mean height [mm] (0 with none). */
+void dc_support_rigid_place(const struct dc_support *s, double d, double *x);
+double dc_support_rigid_force(const struct dc_support *s, const double *f);
+double dc_support_rigid_load(const struct dc_support *s, const double *x);
 
 static inline void dc_support_place(const struct dc_support *s, double d, double *x)
 {

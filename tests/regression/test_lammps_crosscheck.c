@@ -16,11 +16,14 @@
  *     the ghost cutoff the deck sets) when mpirun is there.
  *  2. The exported deck runs: the damped protocol for a few hundred steps
  *     and the fire protocol for two load steps on a small experiment, with
- *     the Hertz and with the Hooke contact law.  At
- *     the last load step the table's E_stretch, E_bend, E_contact (dcone's
- *     torus, evaluated in LAMMPS by fix addforce) and F (minus the z force on
- *     the clamp) must equal dcone's terms evaluated on the snapshot LAMMPS
- *     wrote, to 1e-9 relative, and the ring must be touched.
+ *     the Hertz and with the Hooke contact law, clamped, and with the Hertz
+ *     law pinned (support = pin: the deck's group of type-2 atoms is the
+ *     pinned circle).  At the last load step the table's E_stretch, E_bend,
+ *     E_contact (dcone's torus, evaluated in LAMMPS by fix addforce) and F
+ *     (minus the z force on the support's atoms) must equal dcone's terms
+ *     evaluated on the snapshot LAMMPS wrote, to 1e-9 relative, the
+ *     snapshot's types must be the support's, and the ring must be
+ *     touched.
  *
  * Skipped (cmocka skip) only when lmp is not on the PATH.  About 4 lmp
  * processes; their start-up (seconds on a loaded machine) is most of the
@@ -45,6 +48,7 @@
 #include "lammps/lammps.h"
 #include "dcone/params.h"
 #include "protocol/protocol.h"
+#include "support/support.h"
 
 #include "testutil.h"
 
@@ -175,10 +179,12 @@ static int teardown_dir(void **state)
 	return 0;
 }
 
-/* Reads the one frame of a dump; the atoms must be 1..n with the types of s. */
-static void read_frame(const char *path, const struct dc_sheet *s,
+/* Reads the one frame of a dump; the atoms must be 1..n with the types of
+ * support sup (2 where it holds them). */
+static void read_frame(const char *path, const struct dc_support *sup,
                        struct dc_dump_frame *fr)
 {
+	const struct dc_sheet *s = sup->sheet;
 	struct dc_dump_frame *frames;
 	int nframes;
 	char err[DC_ERRLEN] = "";
@@ -191,7 +197,7 @@ static void read_frame(const char *path, const struct dc_sheet *s,
 	assert_non_null(fr->type);
 	for (int i = 0; i < s->n; i++) {
 		assert_int_equal(fr->id[i], i + 1);
-		assert_int_equal(fr->type[i], s->clamped[i] ? 2 : 1);
+		assert_int_equal(fr->type[i], sup->fixed[i] ? 2 : 1);
 	}
 }
 
@@ -290,9 +296,10 @@ static void worst_of(struct term_diffs *w, const struct term_diffs *d)
 }
 
 /* Compares LAMMPS's output for configuration c with dcone's terms at x. */
-static void compare_one(const char *dir, int c, const struct dc_sheet *s, const double *x,
+static void compare_one(const char *dir, int c, const struct dc_support *sup, const double *x,
                         const char *how, struct term_diffs *td)
 {
+	const struct dc_sheet *s = sup->sheet;
 	const int n = s->n;
 	char path[PATHLEN], name[64];
 	double *fb = calloc(3 * (size_t)n, sizeof *fb);
@@ -324,7 +331,7 @@ static void compare_one(const char *dir, int c, const struct dc_sheet *s, const 
 	for (int k = 0; k < 3; k++) {
 		struct dc_dump_frame fr;
 		snprintf(name, sizeof name, "f_%s_%d.dump", kind[k], c);
-		read_frame(join(path, dir, name), s, &fr);
+		read_frame(join(path, dir, name), sup, &fr);
 		for (int m = 0; m < 3 * n; m++)
 			td->x = fmax(td->x, fabs(fr.x[m] - x[m]));
 		*out[k] = force_diff(&fr, ref[k], n);
@@ -350,7 +357,11 @@ static void test_eq1_terms_match_lammps(void **state)
 	}
 	/* R_p = 9 q0: 301 particles; E and h of the default case */
 	struct dc_sheet s;
+	struct dc_support sup;
+	char err[DC_ERRLEN] = "";
 	tu_sheet_build(&s, 9.0, 1.0, 2.0, 3600.0, 0.075);
+	if (dc_support_init(&sup, "clamp", &s, (const double[2]){ 0, 0 }, NULL, err) != DC_OK)
+		fail_msg("%s", err);
 	const int n = s.n;
 	double *x = malloc(NCONF * 3 * (size_t)n * sizeof *x);
 	assert_non_null(x);
@@ -360,14 +371,14 @@ static void test_eq1_terms_match_lammps(void **state)
 	/* noise amplitudes [q0] on top of the affine stretch and bending */
 	static const double amps[NCONF] = { 0.0, 0.05, 0.2, 0.25 };
 	struct tu_rng rng;
-	char path[PATHLEN], name[64], err[DC_ERRLEN] = "";
+	char path[PATHLEN], name[64];
 	tu_rng_seed(&rng, 20240611);
 	for (int c = 0; c < NCONF; c++) {
 		double *xc = x + (size_t)c * 3 * (size_t)n, box[6];
 		tu_random_deform(s.x0, n, amps[c] * s.bonds.q0, &rng, xc);
 		dc_dump_bounds(n, xc, 2.0 * s.bonds.q0, box);
 		snprintf(name, sizeof name, "data_%d.dcone", c);
-		if (dc_lammps_write_data(join(path, dir, name), &s, xc, 1.0, box, err) != DC_OK)
+		if (dc_lammps_write_data(join(path, dir, name), &sup, xc, 1.0, box, err) != DC_OK)
 			fail_msg("%s", err);
 	}
 	crosscheck_deck(join(path, dir, "in.check"), &s, NCONF);
@@ -377,7 +388,7 @@ static void test_eq1_terms_match_lammps(void **state)
 	for (int c = 0; c < NCONF; c++) {
 		struct term_diffs td;
 		print_message("configuration %d (noise %.2f q0):\n", c, amps[c]);
-		compare_one(dir, c, &s, x + (size_t)c * 3 * (size_t)n, "serial", &td);
+		compare_one(dir, c, &sup, x + (size_t)c * 3 * (size_t)n, "serial", &td);
 		worst_of(&worst, &td);
 	}
 	/* again on 2 MPI ranks: bonds and angles across ranks need the ghosts */
@@ -387,7 +398,7 @@ static void test_eq1_terms_match_lammps(void **state)
 		assert_int_equal(log_ranks(dir), 2);
 		for (int c = 0; c < NCONF; c++) {
 			struct term_diffs td;
-			compare_one(dir, c, &s, x + (size_t)c * 3 * (size_t)n, "2 MPI ranks", &td);
+			compare_one(dir, c, &sup, x + (size_t)c * 3 * (size_t)n, "2 MPI ranks", &td);
 			worst_of(&worst, &td);
 		}
 	} else {
@@ -403,6 +414,7 @@ static void test_eq1_terms_match_lammps(void **state)
 	    worst.f_bond > TOL || worst.f_angle > TOL)
 		fail_msg("dcone and LAMMPS differ by more than %g (relative)", TOL);
 	free(x);
+	dc_support_free(&sup);
 	dc_sheet_free(&s);
 }
 
@@ -434,8 +446,8 @@ static int last_row(const char *path, double *v, int ncol)
 }
 
 /* Exports the small experiment with contact law `law` (and Hooke's ramp,
- * 0: none) into dir. */
-static struct dc_experiment *export_small(const char *dir, int law, double ramp,
+ * 0: none) and support `support` into dir. */
+static struct dc_experiment *export_small(const char *dir, int law, double ramp, int support,
                                           struct dc_params *p)
 {
 	char err[DC_ERRLEN] = "";
@@ -452,6 +464,7 @@ static struct dc_experiment *export_small(const char *dir, int law, double ramp,
 	p->contact_law = law;
 	p->contact_k = 0;      /* auto, for the law */
 	p->contact_ramp = ramp;
+	p->support = support;
 	if (dc_params_resolve(p, NULL, err) != DC_OK)
 		fail_msg("%s", err);
 	struct dc_experiment *ex;
@@ -470,6 +483,7 @@ static void check_fire(const char *dir, const struct dc_experiment *ex, const ch
 {
 	const struct dc_params *p = dc_experiment_params(ex);
 	const struct dc_sheet *s = dc_experiment_sheet(ex);
+	const struct dc_support *sup = &dc_experiment_setup(ex)->support;
 	const struct dc_ring *ring = dc_experiment_ring(ex);
 	char path[PATHLEN], snap[PATHLEN];
 	/* fire.txt: step d eps F, the terms' energies (DC_TERMS order, the
@@ -480,7 +494,7 @@ static void check_fire(const char *dir, const struct dc_experiment *ex, const ch
 	assert_int_equal(last_row(join(path, dir, "fire.txt"), row, NCOL), p->steps + 1);
 	struct dc_dump_frame fr;
 	snprintf(snap, sizeof snap, "%.500s/snapshots/step_%06d.dump", dir, p->steps);
-	read_frame(snap, s, &fr);
+	read_frame(snap, sup, &fr);
 	const int n = s->n;
 	double *f = calloc(3 * (size_t)n, sizeof *f);
 	assert_non_null(f);
@@ -491,11 +505,11 @@ static void check_fire(const char *dir, const struct dc_experiment *ex, const ch
 	const double Ec = dc_ring_compute(ring, n, fr.x, f, &nc, &pen);
 	double F = 0, d = 0;
 	for (int i = 0; i < n; i++)
-		if (s->clamped[i]) {
+		if (sup->fixed[i]) {
 			F -= f[3 * i + 2];
 			d += fr.x[3 * i + 2];
 		}
-	d /= s->n_clamped;
+	d /= sup->n_fixed;
 	print_message("fire (%s contact), step %d: d %.6g mm (LAMMPS %.6g), F %.9g N "
 	              "(LAMMPS %.9g), E_s %.9g, E_b %.9g, E_c %.9g mJ (LAMMPS %.9g %.9g %.9g), "
 	              "contacts %d (LAMMPS %g), residual %.3g N after %g iterations\n",
@@ -527,16 +541,21 @@ static void test_exported_deck_runs(void **state)
 	struct dc_params p;
 	char err[DC_ERRLEN] = "", path[PATHLEN], sub[512];
 	/* hooke-ramp: a ramp of 3e-5 mm, below the largest penetration at the
-	 * last step (asserted in check_fire), so both of its pieces are used */
-	static const int laws[3] = { DC_CONTACT_HERTZ, DC_CONTACT_HOOKE, DC_CONTACT_HOOKE };
-	static const double ramps[3] = { 0.0, 0.0, 3e-5 };
-	static const char *const law_name[3] = { "hertz", "hooke", "hooke-ramp" };
+	 * last step (asserted in check_fire), so both of its pieces are used;
+	 * hertz-pin: the Hertz law with support = pin */
+	enum { NCASE = 4 };
+	static const int laws[NCASE] = { DC_CONTACT_HERTZ, DC_CONTACT_HOOKE, DC_CONTACT_HOOKE,
+	                                 DC_CONTACT_HERTZ };
+	static const double ramps[NCASE] = { 0.0, 0.0, 3e-5, 0.0 };
+	static const int supports[NCASE] = { DC_SUPPORT_CLAMP, DC_SUPPORT_CLAMP, DC_SUPPORT_CLAMP,
+	                                     DC_SUPPORT_PIN };
+	static const char *const law_name[NCASE] = { "hertz", "hooke", "hooke-ramp", "hertz-pin" };
 
-	for (int l = 0; l < 3; l++) {
+	for (int l = 0; l < NCASE; l++) {
 		snprintf(sub, sizeof sub, "%.400s/%.16s", dir, law_name[l]);
 		if (dc_io_mkdir(sub, err) != DC_OK)
 			fail_msg("%s", err);
-		struct dc_experiment *ex = export_small(sub, laws[l], ramps[l], &p);
+		struct dc_experiment *ex = export_small(sub, laws[l], ramps[l], supports[l], &p);
 		if (l == 0) {
 			/* damped: a few hundred MD steps; the table and the dump */
 			run_lmp(sub, "", "in.dcone", "-var md_steps 400 -var md_per_step 100");

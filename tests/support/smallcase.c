@@ -10,6 +10,8 @@
 
 #include "linalg/hessian.h"
 #include "dcone/params.h"
+#include "protocol/protocol.h"
+#include "setup/setup.h"
 
 #include "smallcase.h"
 
@@ -31,11 +33,23 @@ void tu_params_resolve(struct dc_params *p)
 		fail_msg("%s", err);
 }
 
+void tu_small_setup(struct dc_setup *su, struct dc_params *p, int support)
+{
+	char err[DC_ERRLEN];
+	tu_small_case(p);
+	p->support = support;
+	p->offset = 0.3;
+	p->offset_angle = 40;
+	tu_params_resolve(p);
+	if (dc_setup_build(su, p, err) != DC_OK)
+		fail_msg("%s", err);
+}
+
 struct dc_model tu_model_of(const struct dc_experiment *ex)
 {
 	const struct dc_sheet *s = dc_experiment_sheet(ex);
 	return (struct dc_model){ .sheet = s, .ring = dc_experiment_ring(ex),
-	                          .fixed = s->clamped, .nthreads = 1 };
+	                          .fixed = dc_experiment_setup(ex)->support.fixed, .nthreads = 1 };
 }
 
 /* ---- banded Cholesky on the free dofs ----------------------------------

@@ -13,6 +13,11 @@
 void tu_small_case(struct dc_params *p);
 /* dc_params_resolve, failing the current cmocka test with its message. */
 void tu_params_resolve(struct dc_params *p);
+/* The set-up of the small case with support `support` (enum
+ * dc_support_kind) and the sheet's centre off the ring's axis (offset
+ * 0.3 mm at 40 degrees), p its parameters; fails the test if refused. */
+struct dc_setup;
+void tu_small_setup(struct dc_setup *su, struct dc_params *p, int support);
 /* The experiment's model (sheet, ring, clamp), one thread. */
 struct dc_model tu_model_of(const struct dc_experiment *ex);
 

@@ -937,7 +937,7 @@ static void test_json(void **state)
 	s.trip.n = 1389;
 	s.n_clamped = 61;
 	scratch_path(path, sizeof path, "params.json");
-	assert_int_equal(dc_params_write_json(path, &p, &s, NULL, err), DC_OK);
+	assert_int_equal(dc_params_write_json(path, &p, &s, s.n_clamped, NULL, err), DC_OK);
 	char *text = slurp(path);
 	assert_non_null(text);
 	cJSON *j = cJSON_Parse(text);
@@ -979,7 +979,8 @@ static void test_json(void **state)
 	cJSON_Delete(j);
 	free(text);
 	/* an unwritable place is an error with the path, not a crash */
-	assert_int_equal(dc_params_write_json("/nonexistent-dir/params.json", &p, &s, NULL, err), DC_EIO);
+	assert_int_equal(dc_params_write_json("/nonexistent-dir/params.json", &p, &s, s.n_clamped,
+	                                      NULL, err), DC_EIO);
 	assert_contains(err, "/nonexistent-dir/params.json");
 }
 

@@ -58,7 +58,7 @@ static void test_json_round_trip(void **state)
 	pv.openblas[0] = pv.openblas_kernel[0] = '\0';
 	pv.git_modified = -1;
 	tu_path(path, dir, "params.json");
-	assert_int_equal(dc_params_write_json(path, &p, &s, &pv, err), DC_OK);
+	assert_int_equal(dc_params_write_json(path, &p, &s, s.n_clamped, &pv, err), DC_OK);
 	memset(&back, 0x55, sizeof back);
 	assert_int_equal(dc_provenance_read_json(path, &back, err), DC_OK);
 	assert_true(dc_provenance_same_build(&pv, &back));
@@ -73,7 +73,7 @@ static void test_json_round_trip(void **state)
 	assert_false(dc_provenance_same_build(&pv, &back));
 
 	/* params.json of an older dcone: no provenance object */
-	assert_int_equal(dc_params_write_json(path, &p, &s, NULL, err), DC_OK);
+	assert_int_equal(dc_params_write_json(path, &p, &s, s.n_clamped, NULL, err), DC_OK);
 	assert_int_equal(dc_provenance_read_json(path, &back, err), DC_EINVAL);
 	assert_non_null(strstr(err, path));
 	assert_non_null(strstr(err, "no provenance"));

@@ -62,13 +62,8 @@ static void test_clamp(void **state)
 {
 	(void)state;
 	struct dc_params p;
-	tu_small_case(&p);
-	p.offset = 0.3;
-	p.offset_angle = 40;
-	tu_params_resolve(&p);
 	struct dc_setup su;
-	char err[DC_ERRLEN];
-	assert_int_equal(dc_setup_build(&su, &p, err), DC_OK);
+	tu_small_setup(&su, &p, DC_SUPPORT_CLAMP);
 	const struct dc_sheet *s = &su.sheet;
 	const struct dc_support *c = &su.support;
 	int nfix = 0;
