@@ -310,6 +310,8 @@ foreach(b ${DCONE_BENCH})
     DCONE_BUILD_FLAGS="${CMAKE_BUILD_TYPE}: ${DCONE_C_FLAGS_TEXT}")
   target_link_libraries(${name} PRIVATE dcone)
 endforeach()
+# CHOLMOD's own settings, compared on the sheet's Hessian
+target_include_directories(bench_factor PRIVATE ${CHOLMOD_INCLUDE_DIR})
 # the buckling annulus that test_minimizers certifies, for its work figures
 target_sources(bench_escape PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/annulus.c)
 target_include_directories(bench_escape PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

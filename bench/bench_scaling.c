@@ -22,6 +22,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include "bench_args.h"
 #include "dcone/dcone.h"
 #include "dcone/experiment.h"
 #include "dcone/params.h"
@@ -79,17 +80,8 @@ int main(int argc, char **argv)
 	snprintf(v, sizeof v, "%.9g", (nsteps > 0 ? nsteps : 1) * dd / span);
 	if (rc == DC_OK)
 		rc = dc_params_set(&p, prov, "eps_max", v, "bench", err);
-	for (int i = 3; rc == DC_OK && i < argc; i++) {
-		char key[64];
-		const char *eq = strchr(argv[i], '=');
-		if (!eq || eq - argv[i] >= (long)sizeof key) {
-			fprintf(stderr, "bench_scaling: '%s' is not KEY=VALUE\n", argv[i]);
-			return 2;
-		}
-		memcpy(key, argv[i], (size_t)(eq - argv[i]));
-		key[eq - argv[i]] = '\0';
-		rc = dc_params_set(&p, prov, key, eq + 1, "command line", err);
-	}
+	if (rc == DC_OK)
+		rc = bench_set_args(&p, prov, argc, argv, 3, err);
 	if (rc == DC_OK)
 		rc = dc_params_resolve(&p, prov, err);
 	if (rc != DC_OK) {

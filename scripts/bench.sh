@@ -12,7 +12,10 @@
 #      dcone run, the LAMMPS damped pull (then a hold of the clamp) and
 #      LAMMPS FIRE per load step with a capped iteration count
 #   3. the force at eps_max/4, /2, 3/4, 1 from each, so the work is equal
-#   4. scripts/bench_scaling.sh: time per load step, iterations, memory for
+#   4. with BENCH_OLD_DCONE=path: bench/time_to_solution.sh, the same job with
+#      that (older) dcone and this one alternating: wall, solver seconds,
+#      counts and their ratios, force curves and events compared
+#   5. scripts/bench_scaling.sh: time per load step, iterations, memory for
 #      sheets of 6e3 to 1e6 particles (BENCH_SCALE_SIZES, BENCH_TTS_FULL)
 #
 # Environment:
@@ -33,6 +36,8 @@
 #                        docs/validation.md; quick: 0.19, a smoke test)
 #   BENCH_REPEATS        repeats of a short (< 30 s) run (default 3): medians
 #   BENCH_DCONE_2T=0     skip the 2-thread dcone time-to-solution row
+#   BENCH_OLD_DCONE      an older dcone to compare the time to solution with
+#                        (part 4; e.g. a build of an earlier commit)
 #   BENCH_KEEP=1         keep the temporary directory (its path is printed)
 set -euo pipefail
 
@@ -64,12 +69,7 @@ fi
 md_bench=${BENCH_MD_STEPS:-2000}
 repeats=${BENCH_REPEATS:-3}
 
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/dcone-bench.XXXXXX")
-if [ "${BENCH_KEEP:-0}" = 1 ]; then
-	trap 'echo "bench.sh: kept $tmp"' EXIT
-else
-	trap 'rm -rf "$tmp"' EXIT
-fi
+bench_tmpdir bench
 
 mpi=()
 have_mpi=0
@@ -359,5 +359,12 @@ tgt "force kernel, dcone 1 thread / LAMMPS 1 rank (whole MD step)" "$(ratio "$ke
 tgt "force kernel, 2 threads / 1 thread" "$(ratio "$kern2" "$kern1")" 1.7 ">="
 tgt "damped MD, 2 threads / 1 thread" "$(ratio "${mdrate[2]:-}" "${mdrate[1]}")" 1.7 ">="
 
-# ---- 4. scaling with the size of the sheet (no LAMMPS) ---------------------------
+# ---- 4. time to solution against an older dcone, side by side -------------------
+if [ -n "${BENCH_OLD_DCONE:-}" ]; then
+	echo
+	echo "== time to solution against $BENCH_OLD_DCONE (eps 0 -> $eps_max, $steps load steps, alternating)"
+	bash "$src/bench/time_to_solution.sh" "$BENCH_OLD_DCONE" "$dcone" eps_max="$eps_max" steps="$steps"
+fi
+
+# ---- 5. scaling with the size of the sheet (no LAMMPS) ---------------------------
 DCONE_BUILD_DIR=$build bash "$src/scripts/bench_scaling.sh"

@@ -4,6 +4,7 @@
 #define DCONE_MINIMIZE_H
 
 #include "dcone/solver_times.h"
+#include "linalg/csc.h"
 #include "model/model.h"
 
 enum dc_min_outcome {
@@ -102,6 +103,11 @@ void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info);
 int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
                        const struct dc_newton_opts *o, struct dc_min_result *r,
                        char *err);
+
+/* The Hessian last assembled (after a converged minimization: at its
+ * equilibrium), as the factorization sees it: the upper triangle of the
+ * free dofs (linalg/csc.h).  For benchmarks of the factorization. */
+const struct dc_csc *dc_newton_matrix(const struct dc_newton *w);
 
 /* Is the Hessian at x positive definite on the free dofs? 1 yes, 0 no,
  * negative on solver error. */

@@ -218,6 +218,11 @@ void dc_newton_info(const struct dc_newton *w, struct dc_newton_info *info)
 	info->split = ci.split;
 }
 
+const struct dc_csc *dc_newton_matrix(const struct dc_newton *w)
+{
+	return &w->A;
+}
+
 int dc_newton_is_stable(struct dc_newton *w, const struct dc_model *m, const double *x)
 {
 	hessian(w, m, x);
