@@ -276,4 +276,24 @@ int dc_events_find(int nstep, const double *eps, const double *force,
                    const struct dc_cone *cones, const int *n_w,
                    struct dc_event *ev, int cap, struct dc_summary *sum, char *err);
 
+/* ---- the pass-through check ------------------------------------------
+ * Whether the sheet passes through itself at positions x
+ * (src/analysis/selfcheck.c): n_close counts the pairs of particles that
+ * are not lattice neighbours (rest distance at least max(5 q0/2, r + q0),
+ * the self-contact's rule) closer than radius r; n_cross the lattice edges
+ * that pass strictly through a lattice triangle they share no particle
+ * with (each such (edge, triangle) pair once; two triangles that cross
+ * give two or more).  The flat sheet has neither.  O(n) time and memory
+ * (a cell grid); the object holds the sheet's triangles and the grid. */
+struct dc_selfcheck;
+struct dc_selfcheck_result {
+	int n_close;
+	int n_cross;
+};
+int dc_selfcheck_create(struct dc_selfcheck **c, const struct dc_sheet *s, double radius,
+                        char *err);
+int dc_selfcheck_run(struct dc_selfcheck *c, const double *x, struct dc_selfcheck_result *res,
+                     char *err);
+void dc_selfcheck_destroy(struct dc_selfcheck *c);
+
 #endif /* DCONE_ANALYSIS_H */

@@ -56,6 +56,10 @@ struct dc_step {
 	double E_kin;          /* kinetic energy of the free particles [mJ]
 	                          (0 quasi-static) */
 	double time;           /* MD time since the start [ms] (0 quasi-static) */
+	/* the pass-through check of the run directory (dc_selfcheck_run,
+	 * dcone/analysis.h), -1 where not checked: */
+	int self_close;        /* non-neighbour pairs closer than self_radius */
+	int self_cross;        /* lattice edges crossing a lattice triangle */
 	double seconds;        /* wall time of this step */
 	/* not in steps.csv (they differ between runs): */
 	int factorizations;    /* Newton numeric factorizations */

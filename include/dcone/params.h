@@ -179,8 +179,12 @@ int dc_params_resolve(struct dc_params *p, struct dc_params_prov *prov,
 int dc_params_resolve_damped(struct dc_params *p, struct dc_params_prov *prov,
                              char *err);
 /* 1 if row i has an auto value that is still unresolved (0, which its rule
- * refuses): after dc_params_resolve, a damped-only key of another protocol. */
+ * refuses): after dc_params_resolve, a damped-only key of another protocol,
+ * or self_radius without self-contact. */
 int dc_params_unresolved(const struct dc_params *p, int i);
+/* Where such a key's auto value is derived: "protocol = damped" or
+ * "self_contact = on". */
+const char *dc_params_derived_when(int i);
 
 /* The value of row i as text: the shortest decimal that reads back to the
  * same double, an integer, an enum's name, or "auto" for an auto value
@@ -190,6 +194,11 @@ void dc_params_format_value(const struct dc_params *p, int i, char *buf,
 /* 1 if a and b differ in row i (bitwise for doubles), else 0. */
 int dc_params_differs(const struct dc_params *a, const struct dc_params *b,
                       int i);
+
+/* The self-contact radius of resolved p [mm]: self_radius, derived only
+ * with self_contact = on, else (auto, unresolved) the value it would
+ * derive, sqrt(h^2 + q0^2/3): the pass-through check's radius. */
+double dc_params_self_radius(const struct dc_params *p);
 
 /* "key=value\n" for every key that dc_params_fingerprinted, doubles with
  * %.17g, enums by name: equal texts mean bit-identical parameters (for

@@ -58,6 +58,14 @@ X(DOUBLE, contact_k, "N/mm | N/mm^1.5", "auto", SCALE, NULL,
   "ring contact stiffness (N/mm for hooke, N/mm^1.5 for hertz)")
 X(DOUBLE, contact_ramp, "mm", "auto", NONNEG, NULL,
   "hooke: the stiffness ramps from 0 to contact_k over this penetration (0 = auto)")
+/* self-contact (docs/model.md, "Self-contact"); the law, stiffness and ramp
+ * are the ring's */
+X(ENUM, self_contact, "-", "off", NAME, off_on_names,
+  "repulsion between particles that are not lattice neighbours: off (the paper's "
+  "runs) or on")
+X(DOUBLE, self_radius, "mm", "auto", SCALE, NULL,
+  "self-contact radius: non-neighbour particles closer than this repel; the "
+  "pass-through check counts them")
 /* load protocol */
 X(DOUBLE, eps_max, "-", "1", POSITIVE, NULL,
   "final packing parameter eps = d / (R_r - R_c)")

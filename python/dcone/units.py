@@ -7,10 +7,10 @@ drift apart.
 
 STEPS = {
     "step": "", "eps": "", "d": "mm", "force": "N",
-    "E_stretch": "mJ", "E_bend": "mJ", "E_contact": "mJ",
+    "E_stretch": "mJ", "E_bend": "mJ", "E_contact": "mJ", "E_self": "mJ",
     "n_contact": "", "max_penetration": "mm", "residual": "N",
     "iterations": "", "converged": "", "stable": "", "n_shifted": "",
-    "eps_unstable": "", "E_kin": "mJ", "time": "ms",
+    "eps_unstable": "", "E_kin": "mJ", "time": "ms", "self_close": "", "self_cross": "",
     "n_w": "", "A_w": "mm", "n_cones": "", "n_narrow": "", "theta_c": "rad",
     "seconds": "s",
 }

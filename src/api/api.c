@@ -12,6 +12,7 @@
 #include "io/checkpoint.h"
 #include "io/steps_csv.h"
 #include "model/model.h"
+#include "dcone/analysis.h"
 #include "dcone/observe.h"
 #include "dcone/params.h"
 #include "dcone/rundir.h"
@@ -155,6 +156,8 @@ struct dc_driver {
 	int stepped;                /* 1 once a step is computed */
 	int *tri;                   /* 3 ntri, made on demand */
 	int ntri;
+	struct dc_selfcheck *selfcheck;  /* the pass-through check of every step, as
+	                                    the run directory's */
 };
 
 int dc_driver_create(struct dc_driver **dp, const struct dc_case *c, char *err)
@@ -176,6 +179,9 @@ int dc_driver_create(struct dc_driver **dp, const struct dc_case *c, char *err)
 	const struct dc_observe_opts oo = { p->cone_touch, p->cone_angle };
 	rc = dc_observer_init(&d->ob, dc_experiment_sheet(d->ex), dc_experiment_ring(d->ex), &oo,
 	                      err);
+	if (rc == DC_OK && (rc = dc_selfcheck_create(&d->selfcheck, dc_experiment_sheet(d->ex),
+	                                             dc_params_self_radius(p), err)) != DC_OK)
+		dc_observer_free(&d->ob);
 	if (rc != DC_OK) {
 		dc_experiment_destroy(d->ex);
 		free(d);
@@ -186,6 +192,8 @@ int dc_driver_create(struct dc_driver **dp, const struct dc_case *c, char *err)
 	d->model.params = dc_experiment_params(d->ex);
 	d->model.fixed = dc_experiment_setup(d->ex)->support.fixed;
 	d->model.nthreads = 1;
+	/* the terms' storage is the experiment's (one evaluation at a time) */
+	memcpy(d->model.state, dc_experiment_model(d->ex)->state, sizeof d->model.state);
 	*dp = d;
 	return DC_OK;
 }
@@ -195,6 +203,7 @@ void dc_driver_destroy(struct dc_driver *d)
 	if (!d)
 		return;
 	dc_observer_free(&d->ob);
+	dc_selfcheck_destroy(d->selfcheck);
 	dc_experiment_destroy(d->ex);
 	free(d->tri);
 	free(d);
@@ -241,6 +250,12 @@ static int observe_step(struct dc_driver *d, char *err)
 	int rc = dc_observe(&d->ob, dc_experiment_positions(d->ex), &d->so, d->cone, err);
 	if (rc != DC_OK)
 		return rc;
+	struct dc_selfcheck_result sc;
+	rc = dc_selfcheck_run(d->selfcheck, dc_experiment_positions(d->ex), &sc, err);
+	if (rc != DC_OK)
+		return rc;
+	d->st.self_close = sc.n_close;
+	d->st.self_cross = sc.n_cross;
 	d->ncones = d->so.n_arcs < DC_OBS_CONE_CAP ? d->so.n_arcs : DC_OBS_CONE_CAP;
 	for (int k = 0; k < d->ncones; k++) {
 		double *o = d->cones + CONE_FIELDS * k;

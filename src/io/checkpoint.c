@@ -471,8 +471,10 @@ static int parse(const char *path, const unsigned char *b, size_t len,
 	if (siglen != siglen_here || memcmp(fsig, sig, siglen) != 0) {
 		if (err)
 			snprintf(err, DC_ERRLEN, "checkpoint %s stores step rows with "
-			         "columns '%.*s'; this build's are '%s'", path,
-			         (int)(siglen < 200 ? siglen : 200), fsig, sig);
+			         "columns '%.*s'; this build's are '%.200s' (it was written by "
+			         "a dcone whose steps.csv has other columns: start the run again "
+			         "with --force)", path, (int)(siglen < 200 ? siglen : 200), fsig,
+			         sig);
 		free(sig);
 		return DC_EIO;
 	}

@@ -94,7 +94,8 @@ int dc_params_write_ini(const char *path, const struct dc_params *p,
 			dc_params_source(prov, i, src, sizeof src);
 			if (dc_params_unresolved(p, i)) {
 				size_t n = strlen(src);
-				snprintf(src + n, sizeof src - n, "; derived for protocol = damped alone");
+				snprintf(src + n, sizeof src - n, "; derived for %s alone",
+				         dc_params_derived_when(i));
 			}
 		}
 		for (char *c = src; *c; c++)  /* a path could hold a newline */

@@ -20,14 +20,20 @@
 	{ #field, unit, doc, type, offsetof(struct dc_step, field), trailing, 0 }
 #define STEP_COL_OPTIONAL(field, unit, doc) \
 	{ #field, unit, doc, DC_COL_DOUBLE, offsetof(struct dc_step, field), 0, 1 }
+#define STEP_COL_INT_OPTIONAL(field, doc) \
+	{ #field, "", doc, DC_COL_INT, offsetof(struct dc_step, field), 0, 1 }
 
 static const struct dc_step_column COLUMNS[] = {
 	STEP_COL(step, DC_COL_INT, "", "load step, 0 is the flat sheet", 0),
 	STEP_COL(eps, DC_COL_DOUBLE, "", "confinement eps = d / (R_r - R_c)", 0),
 	STEP_COL(d, DC_COL_DOUBLE, "mm", "height of the clamp above the ring's plane of contact", 0),
 	STEP_COL(force, DC_COL_DOUBLE, "N", "reaction on the clamp, dE/dd", 0),
-	/* the energy terms' columns E_NAME (dcone/terms.h) */
-#define TERM_COL(name, title) STEP_COL(E_##name, DC_COL_DOUBLE, "mJ", title, 0),
+	/* the energy terms' columns E_NAME (dcone/terms.h); those of the terms
+	 * after the first three (stretch, bend, contact) are optional: a
+	 * steps.csv written before them reads as NAN there */
+#define TERM_COL(name, title) \
+	{ "E_" #name, "mJ", title, DC_COL_DOUBLE, offsetof(struct dc_step, E_##name), 0, \
+	  DC_TERM_##name > DC_TERM_contact },
 	DC_TERMS(TERM_COL)
 #undef TERM_COL
 	STEP_COL(n_contact, DC_COL_INT, "", "particles touching the ring", 0),
@@ -40,6 +46,8 @@ static const struct dc_step_column COLUMNS[] = {
 	STEP_COL_OPTIONAL(eps_unstable, "", "at a snap: eps at which the previous step's branch was lost (nan elsewhere)"),
 	STEP_COL(E_kin, DC_COL_DOUBLE, "mJ", "kinetic energy of the free particles (0 quasi-static)", 0),
 	STEP_COL(time, DC_COL_DOUBLE, "ms", "MD time since the start (0 quasi-static)", 0),
+	STEP_COL_INT_OPTIONAL(self_close, "pairs of particles that are not lattice neighbours closer than self_radius (the pass-through check; -1: not checked)"),
+	STEP_COL_INT_OPTIONAL(self_cross, "lattice edges that cross a lattice triangle (the pass-through check; -1: not checked)"),
 	/* wall time differs between runs: last, so comparisons can cut it */
 	STEP_COL(seconds, DC_COL_DOUBLE, "s", "wall time of the step", 1),
 };
@@ -395,7 +403,10 @@ static int data_line(struct csv_reader *R, char *err)
 	struct dc_step *row = &R->rows[R->nrows];
 	memset(row, 0, sizeof *row);
 	for (int k = 0; k < NCOL; k++)
-		if (COLUMNS[k].optional) {
+		if (COLUMNS[k].optional && COLUMNS[k].type == DC_COL_INT) {
+			const int none = -1;
+			memcpy((char *)row + COLUMNS[k].offset, &none, sizeof none);
+		} else if (COLUMNS[k].optional) {
 			const double nan = NAN;
 			memcpy((char *)row + COLUMNS[k].offset, &nan, sizeof nan);
 		}

@@ -29,7 +29,8 @@ struct dc_step_column {
 	enum dc_col_type type; /* int or double field */
 	size_t offset;         /* offsetof(struct dc_step, field) */
 	int trailing;          /* 1: written after the extra columns */
-	int optional;          /* 1: a file without it reads as NAN (added later) */
+	int optional;          /* 1: a file without it reads as NAN, or -1 for an
+	                          integer column (added later) */
 };
 
 /* The columns of struct dc_step, in file order; *ncol gets their count. */

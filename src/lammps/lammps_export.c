@@ -480,7 +480,7 @@ int dc_lammps_write_deck(const char *path, const struct dc_params *p,
                          const struct dc_lammps_derived *dv, char *err)
 {
 	struct deck_ctx c = { p, s, ring, o, dv, .nt = 0 };
-	const struct dc_term_src src = { s, ring, p };
+	const struct dc_term_src src = { s, ring, p, NULL };
 	c.nt = dc_terms_bind(&src, c.t);
 	memset(c.on, 0, sizeof c.on);
 	for (int k = 0; k < c.nt; k++)
@@ -498,6 +498,12 @@ int dc_lammps_export(const char *dir, const struct dc_setup *su,
 	struct dc_lammps_derived dv;
 	char path[4096];
 
+	if (p->self_contact) {
+		snprintf(err, DC_ERRLEN, "export-lammps has no deck for self_contact = on (the "
+		         "self-contact's exclusions by rest distance are no LAMMPS pair style): "
+		         "export with self_contact = off");
+		return DC_EINVAL;
+	}
 	if (!oo.data_name || !*oo.data_name)
 		oo.data_name = dc_lammps_data_file;
 	o = &oo;

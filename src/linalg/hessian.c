@@ -1,22 +1,21 @@
 /* Fixed-pattern sparse Hessian over the free degrees of freedom (upper
- * triangle, compressed columns), with precomputed slots for every term. */
+ * triangle, compressed columns), with precomputed slots for the bonds and
+ * triplets and a sorted table of its pairs for any other pair's slot. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "linalg/hessian.h"
 
-struct pair { int q, p; }; /* p < q, free indices */
-
 static int pair_cmp(const void *x, const void *y)
 {
-	const struct pair *a = x, *b = y;
+	const struct dc_hess_pair *a = x, *b = y;
 	if (a->q != b->q)
 		return a->q < b->q ? -1 : 1;
 	return (a->p > b->p) - (a->p < b->p);
 }
 
-static int add_pair(struct pair *v, long *n, const int *dof, int i, int j)
+static int add_pair(struct dc_hess_pair *v, long *n, const int *dof, int i, int j)
 {
 	int a = dof[i], b = dof[j];
 	if (a < 0 || b < 0 || a == b)
@@ -28,7 +27,7 @@ static int add_pair(struct pair *v, long *n, const int *dof, int i, int j)
 }
 
 /* Block id of the pair (p, q), p < q, or -1. */
-static int find_pair(const struct pair *v, int np, int p, int q)
+static int find_pair(const struct dc_hess_pair *v, int np, int p, int q)
 {
 	int lo = 0, hi = np - 1;
 	while (lo <= hi) {
@@ -44,7 +43,7 @@ static int find_pair(const struct pair *v, int np, int p, int q)
 }
 
 /* Slot for the block (rows i, columns j) of two particles. */
-static int slot_of(const struct dc_hess *H, const struct pair *v, int np, int i, int j)
+static int slot_of(const struct dc_hess *H, const struct dc_hess_pair *v, int np, int i, int j)
 {
 	int a = H->dof[i], b = H->dof[j];
 	if (a < 0 || b < 0)
@@ -57,6 +56,12 @@ static int slot_of(const struct dc_hess *H, const struct pair *v, int np, int i,
 
 int dc_hess_build(struct dc_hess *H, const struct dc_sheet *s,
                   const unsigned char *fixed, char *err)
+{
+	return dc_hess_build_pairs(H, s, fixed, NULL, 0, err);
+}
+
+int dc_hess_build_pairs(struct dc_hess *H, const struct dc_sheet *s,
+                        const unsigned char *fixed, const int *extra, int nextra, char *err)
 {
 	memset(H, 0, sizeof *H);
 	H->n = s->n;
@@ -75,8 +80,8 @@ int dc_hess_build(struct dc_hess *H, const struct dc_sheet *s,
 		return DC_EINVAL;
 	}
 	H->ncol = 3 * H->nfree;
-	long cap = (long)s->bonds.n + 3L * s->trip.n;
-	struct pair *v = malloc((size_t)(cap > 0 ? cap : 1) * sizeof *v);
+	long cap = (long)s->bonds.n + 3L * s->trip.n + (nextra > 0 ? nextra : 0);
+	struct dc_hess_pair *v = malloc((size_t)(cap > 0 ? cap : 1) * sizeof *v);
 	if (!v)
 		goto nomem;
 	long np = 0;
@@ -88,6 +93,8 @@ int dc_hess_build(struct dc_hess *H, const struct dc_sheet *s,
 		add_pair(v, &np, H->dof, q[1], q[2]);
 		add_pair(v, &np, H->dof, q[0], q[2]);
 	}
+	for (int t = 0; t < nextra; t++)
+		add_pair(v, &np, H->dof, extra[2 * t], extra[2 * t + 1]);
 	qsort(v, (size_t)np, sizeof *v, pair_cmp);
 	long u = 0;
 	for (long k = 0; k < np; k++)
@@ -165,7 +172,9 @@ int dc_hess_build(struct dc_hess *H, const struct dc_sheet *s,
 		sl[4] = slot_of(H, v, (int)np, j, l);
 		sl[5] = slot_of(H, v, (int)np, i, l);
 	}
-	free(v);
+	struct dc_hess_pair *vs = realloc(v, (size_t)(np > 0 ? np : 1) * sizeof *v);
+	H->npair = (int)np;
+	H->pair = vs ? vs : v;
 	return DC_OK;
 nomem:
 	dc_hess_free(H);
@@ -185,7 +194,20 @@ void dc_hess_free(struct dc_hess *H)
 	free(H->diag_blk);
 	free(H->bond_slot);
 	free(H->trip_slot);
+	free(H->pair);
 	memset(H, 0, sizeof *H);
+}
+
+int dc_hess_pair_slot(const struct dc_hess *H, int i, int j)
+{
+	return slot_of(H, H->pair, H->npair, i, j);
+}
+
+int dc_hess_has_pair(const struct dc_hess *H, int i, int j)
+{
+	const int a = H->dof[i], b = H->dof[j];
+	return a < 0 || b < 0 || a == b ||
+	       find_pair(H->pair, H->npair, a < b ? a : b, a < b ? b : a) >= 0;
 }
 
 void dc_hess_zero(struct dc_hess *H)

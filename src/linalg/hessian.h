@@ -1,8 +1,11 @@
 /* Sparse Hessian over the free degrees of freedom, stored as the upper
  * triangle of a compressed-column matrix whose pattern is fixed for a sheet
- * (bond pairs, triplet pairs and the diagonal), so the symbolic analysis of
- * the factorization is done once.  Energy terms add 3x3 blocks through the
- * slots precomputed for them here. */
+ * (bond pairs, triplet pairs and the diagonal) and, where a term couples
+ * other pairs (the self-contact's), those pairs given when it is built:
+ * the symbolic analysis of the factorization is done once per pattern.
+ * Energy terms add 3x3 blocks through the slots precomputed for the bonds
+ * and triplets here, or the slot of any pair of the pattern
+ * (dc_hess_pair_slot). */
 #ifndef DCONE_HESSIAN_H
 #define DCONE_HESSIAN_H
 
@@ -28,13 +31,30 @@ struct dc_hess {
 	 * constrained; a negative id -2-b means block b transposed. */
 	int *bond_slot; /* 3 per bond: ii, jj, ij */
 	int *trip_slot; /* 6 per triplet: ii, jj, kk, ij, jk, ik */
+	/* the off-diagonal blocks' pairs of free indices (p < q), sorted by
+	 * column q then row p: block b is pair[b] */
+	struct dc_hess_pair { int q, p; } *pair;
+	int npair;
 };
 
 /* Builds the pattern for the sheet's bonds and triplets; particles with
  * fixed[i] != 0 are constrained and carry no degrees of freedom. */
 int dc_hess_build(struct dc_hess *H, const struct dc_sheet *s,
                   const unsigned char *fixed, char *err);
+/* The same pattern with the blocks of nextra more pairs of particles
+ * (extra[2t], extra[2t + 1]; pairs already there, or with a constrained
+ * particle, add nothing). */
+int dc_hess_build_pairs(struct dc_hess *H, const struct dc_sheet *s,
+                        const unsigned char *fixed, const int *extra, int nextra, char *err);
 void dc_hess_free(struct dc_hess *H);
+
+/* The slot of the block (rows of particle i, columns of j) for
+ * dc_hess_add: -1 where either is constrained or the pattern has no such
+ * block (dc_hess_has_pair says). */
+int dc_hess_pair_slot(const struct dc_hess *H, int i, int j);
+/* 1 if the pattern holds the block of particles i and j (or either is
+ * constrained, or i = j). */
+int dc_hess_has_pair(const struct dc_hess *H, int i, int j);
 void dc_hess_zero(struct dc_hess *H);
 
 /* Adds B (row-major 3x3, B[3a + c] = d2E / dx_p,a dx_q,c) through slot id. */

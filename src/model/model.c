@@ -10,7 +10,6 @@
 #include "core/parallel.h"
 #include "model/model.h"
 #include "dcone/dcone.h"
-#include "model/model.h"
 #include "terms/term.h"
 
 #ifdef _OPENMP
@@ -25,8 +24,68 @@ int dc_model_threads(const struct dc_model *m)
 /* The model's terms: the registered ones bound to its sheet and ring. */
 static int bound_terms(const struct dc_model *m, struct dc_term *t)
 {
-	const struct dc_term_src src = { m->sheet, m->ring, m->params };
+	const struct dc_term_src src = { m->sheet, m->ring, m->params, m->state };
 	return dc_terms_bind(&src, t);
+}
+
+int dc_model_terms_init(struct dc_model *m, char *err)
+{
+	const struct dc_term_src src = { m->sheet, m->ring, m->params, NULL };
+	return dc_terms_create(&src, m->state, err);
+}
+
+void dc_model_terms_free(struct dc_model *m)
+{
+	dc_terms_destroy(m->state);
+}
+
+/* The pairs term k's storage couples at x (terms/term.h: pairs), 0 for a
+ * term without. */
+static int term_pairs(const struct dc_model *m, int k, const double *x, int in_contact,
+                      const int **ij)
+{
+	const struct dc_term_ops *o = dc_term_registry[k];
+	*ij = NULL;
+	return m->state[k] && o->pairs ? o->pairs(m->state[k], x, in_contact, ij) : 0;
+}
+
+int dc_model_pattern_holds(const struct dc_model *m, const double *x, const struct dc_hess *H)
+{
+	dc_terms_prepare(m->state, m->sheet->n, x, 0);
+	for (int k = 0; k < DC_NTERMS; k++) {
+		const int *ij;
+		const int np = term_pairs(m, k, x, 1, &ij);
+		for (int t = 0; t < np; t++)
+			if (!dc_hess_has_pair(H, ij[2 * t], ij[2 * t + 1]))
+				return 0;
+	}
+	return 1;
+}
+
+int dc_model_pattern_pairs(const struct dc_model *m, const double *x, int force, int **ij)
+{
+	*ij = NULL;
+	dc_terms_prepare(m->state, m->sheet->n, x, force);
+	int total = 0;
+	for (int pass = 0; pass < 2; pass++) {
+		int at = 0;
+		for (int k = 0; k < DC_NTERMS; k++) {
+			const int *p;
+			const int np = term_pairs(m, k, x, 0, &p);
+			if (pass == 1 && np > 0)
+				memcpy(*ij + 2 * (size_t)at, p, 2 * (size_t)np * sizeof *p);
+			at += np;
+		}
+		if (pass == 0) {
+			total = at;
+			if (total == 0)
+				return 0;
+			*ij = malloc(2 * (size_t)total * sizeof **ij);
+			if (!*ij)
+				return -1;
+		}
+	}
+	return total;
 }
 
 /* Adds a term's contact statistics c into e. */
@@ -148,6 +207,7 @@ int dc_model_eval(const struct dc_model *m, const double *x, double *f,
 	const int n = m->sheet->n;
 	struct dc_term t[DC_NTERMS];
 	const int nt = bound_terms(m, t);
+	dc_terms_prepare(m->state, n, x, 0);
 	memset(e, 0, sizeof *e);
 	const int T = f ? dc_model_eval_threads(m) : 1;
 	if (T > 1) {
@@ -187,6 +247,7 @@ int dc_model_hessian(const struct dc_model *m, const double *x, struct dc_hess *
 	struct dc_term t[DC_NTERMS];
 	const int nt = bound_terms(m, t);
 	const int T = dc_model_threads(m);
+	dc_terms_prepare(m->state, m->sheet->n, x, 0);
 	dc_hess_zero(H);
 	for (int k = 0; k < nt; k++)
 		t[k].ops->hessian(t[k].data, m->sheet->n, x, H, T);

@@ -46,7 +46,27 @@ struct dc_model {
 	 * the end (dc_model_threads_init allocates them; NULL: one thread). */
 	double *fbuf;
 	int nbuf;                       /* number of 3n arrays in fbuf */
+	/* Each term's storage, by DC_TERMS slot (terms/term.h: the
+	 * self-contact's neighbour list), made by dc_model_terms_init (all
+	 * NULL: terms that need storage are off).  A copy of the model shares
+	 * them; one evaluation at a time. */
+	void *state[DC_NTERMS];
 };
+
+/* The storage of the terms that have it, for m's sheet, ring and
+ * parameters; dc_model_terms_free frees it. */
+int dc_model_terms_init(struct dc_model *m, char *err);
+void dc_model_terms_free(struct dc_model *m);
+
+/* The Hessian's pattern for m at x: 1 if H's pattern (built for m->fixed)
+ * holds every pair the terms couple at x (the self-contact's pairs in
+ * contact), else 0.  dc_model_pattern_pairs: the pairs to build a pattern
+ * for x with (every candidate of the terms' storage, rebuilt from x when
+ * force), beyond the bonds' and triplets' (dc_hess_build_pairs): their
+ * number, and *ij (the model's to free()) or NULL for none; -1 out of
+ * memory. */
+int dc_model_pattern_holds(const struct dc_model *m, const double *x, const struct dc_hess *H);
+int dc_model_pattern_pairs(const struct dc_model *m, const double *x, int force, int **ij);
 
 /* Allocates the per-thread force arrays for m->nthreads threads (0: as many
  * as OpenMP would use); none for one thread or without OpenMP.  Forces on

@@ -52,6 +52,23 @@ static double cone_touch_auto(const struct dc_params *p) { return p->h / 4.0; }
 
 static double contact_radius_auto(const struct dc_params *p) { return p->q0 / 2.0; }
 
+/* Two parallel layers of the lattice touch, in any registry, at a distance
+ * between sqrt(r^2 - q0^2/3) (a particle over the centre of a triangle of
+ * the other layer, q0/sqrt(3) from its corners) and r (over a particle):
+ * with r^2 = h^2 + q0^2/3 their mid-surfaces come no closer than the
+ * thickness h (docs/model.md, "Self-contact"). */
+static double self_radius_auto(const struct dc_params *p)
+{
+	return sqrt(p->h * p->h + p->q0 * p->q0 / 3.0);
+}
+
+static int self_contact_on(const struct dc_params *p) { return p->self_contact; }
+
+double dc_params_self_radius(const struct dc_params *p)
+{
+	return p->self_radius > 0.0 ? p->self_radius : self_radius_auto(p);
+}
+
 /* Hertz: a sphere of radius reach on a half-space of modulus E,
  * F = (4/3) E sqrt(reach) delta^1.5.  Hooke: the spring with Hertz's force
  * at delta = reach (and stiffer below), F = (4/3) E reach delta. */
@@ -101,6 +118,8 @@ static const struct dc_derivation derivations[] = {
 	{ DC_ROW_cone_touch, "h/4", READS(DC_ROW_h), DC_DERIVE_SIZES, cone_touch_auto, NULL },
 	{ DC_ROW_contact_radius, "q0/2", READS(DC_ROW_q0), DC_DERIVE_REACH,
 	  contact_radius_auto, NULL },
+	{ DC_ROW_self_radius, "sqrt(h^2 + q0^2/3)", READS(DC_ROW_h, DC_ROW_q0), DC_DERIVE_REACH,
+	  self_radius_auto, self_contact_on },
 	{ DC_ROW_contact_k, "(4/3) E reach hooke, (4/3) E sqrt(reach) hertz",
 	  READS(DC_ROW_E, DC_ROW_ring_lip, DC_ROW_contact_radius, DC_ROW_contact_law),
 	  DC_DERIVE_LAST, contact_k_auto, NULL },
@@ -122,6 +141,12 @@ static const struct dc_derivation derivations[] = {
 };
 
 enum { NDERIVATIONS = (int)(sizeof derivations / sizeof derivations[0]) };
+
+const char *dc_params_derived_when(int i)
+{
+	const struct dc_derivation *d = dc_derivation_of(i);
+	return d && d->applies == self_contact_on ? "self_contact = on" : "protocol = damped";
+}
 
 int dc_derivation_count(void) { return NDERIVATIONS; }
 

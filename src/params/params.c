@@ -642,6 +642,14 @@ static int check_reach(const struct dc_params *p, const struct dc_params_prov *p
 		              "ring_lip + contact_radius = %.15g + %.15g = %.6g must be smaller than "
 		              "R_r - R_c = %.15g - %.15g = %.6g", p->ring_lip, p->contact_radius,
 		              reach, p->R_r, p->R_c, p->R_r - p->R_c);
+	/* the same argument for a particle of one layer of the sheet and a
+	 * triangle of another (docs/model.md, "Self-contact") */
+	if (p->self_contact && !(p->self_radius > p->q0 / sqrt(3.0)))
+		return refuse(err, prov, ROWS(DC_ROW_self_radius, DC_ROW_q0, DC_ROW_self_contact),
+		              "self_radius = %.15g must exceed q0/sqrt(3) = %.6g (q0 = %.15g) "
+		              "with self_contact = on, or a particle can pass between three "
+		              "particles of another layer of the sheet", p->self_radius,
+		              p->q0 / sqrt(3.0), p->q0);
 	return DC_OK;
 }
 
@@ -732,7 +740,7 @@ int dc_params_fingerprinted(int i)
  * written only where it differs from its default, so that a run started
  * before the key existed (which had that default's behaviour) still resumes,
  * and a new key at its default changes no existing fingerprint. */
-static const char *const late_keys[] = { "support", NULL };
+static const char *const late_keys[] = { "support", "self_contact", "self_radius", NULL };
 
 static int late_key(const char *key)
 {
@@ -745,6 +753,22 @@ static int late_key(const char *key)
 int dc_params_late(int i)
 {
 	return i >= 0 && i < NPARAMS && late_key(table[i].key);
+}
+
+/* Late key i has its default in p (val: its text): the default's text, or
+ * for an auto default the value derived, or left unresolved (0) where the
+ * derivation does not apply. */
+static int late_at_default(const struct dc_params *p, int i, const char *val)
+{
+	if (strcmp(val, table[i].default_text) == 0)
+		return 1;
+	const struct dc_derivation *d = dc_derivation_of(i);
+	if (!d || table[i].type != DC_PARAM_DOUBLE)
+		return 0;
+	const double v = get_num(p, &table[i]);
+	if (d->applies && !d->applies(p))
+		return v == 0.0;
+	return v == d->value(p);
 }
 
 int dc_params_fingerprint(const struct dc_params *p, char *buf, size_t len)
@@ -760,7 +784,7 @@ int dc_params_fingerprint(const struct dc_params *p, char *buf, size_t len)
 			snprintf(val, sizeof val, "%.17g", get_num(p, &table[i]));
 		else
 			dc_params_format_value(p, i, val, sizeof val);
-		if (late_key(table[i].key) && strcmp(val, table[i].default_text) == 0)
+		if (late_key(table[i].key) && late_at_default(p, i, val))
 			continue;
 		int w = snprintf(buf + used, len - used, "%s=%s\n", table[i].key, val);
 		if (w < 0 || (size_t)w >= len - used)

@@ -46,6 +46,8 @@ int dc_experiment_create(struct dc_experiment **exp, const struct dc_params *p, 
 	ex->model.fixed = ex->su.support.fixed;
 	ex->model.nthreads = p->threads;
 	rc = dc_model_threads_init(&ex->model, err);
+	if (rc == DC_OK && (rc = dc_model_terms_init(&ex->model, err)) != DC_OK)
+		dc_model_threads_free(&ex->model);
 	if (rc != DC_OK) {
 		dc_setup_free(&ex->su);
 		free(ex);
@@ -79,6 +81,7 @@ void dc_experiment_destroy(struct dc_experiment *ex)
 	if (ex->proto)
 		ex->ops->destroy(ex->proto);
 	dc_model_threads_free(&ex->model);
+	dc_model_terms_free(&ex->model);
 	free(ex->path.x);
 	free(ex->path.x_prev);
 	dc_setup_free(&ex->su);
@@ -102,6 +105,7 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 	int rc = ex->ops->next(ex->proto, k, st, err);
 	if (rc == DC_OK)
 		ex->next = k + 1;
+	st->self_close = st->self_cross = -1;   /* the run directory checks */
 	return rc;
 }
 
@@ -111,11 +115,13 @@ int dc_experiment_step_to(struct dc_experiment *ex, double d, struct dc_step *st
 	int rc = ex->ops->step_to(ex->proto, k, d, st, err);
 	if (rc == DC_OK)
 		ex->next = k + 1;
+	st->self_close = st->self_cross = -1;
 	return rc;
 }
 
 int dc_experiment_next_index(const struct dc_experiment *ex) { return ex->next; }
 const struct dc_setup *dc_experiment_setup(const struct dc_experiment *ex) { return &ex->su; }
+const struct dc_model *dc_experiment_model(const struct dc_experiment *ex) { return &ex->model; }
 const struct dc_sheet *dc_experiment_sheet(const struct dc_experiment *ex) { return &ex->su.sheet; }
 const struct dc_ring *dc_experiment_ring(const struct dc_experiment *ex) { return &ex->su.ring; }
 const struct dc_params *dc_experiment_params(const struct dc_experiment *ex) { return &ex->su.p; }

@@ -58,6 +58,8 @@ void dc_step_energies(struct dc_step *st, const struct dc_energy *e);
 
 /* The experiment's set-up (the sheet, ring and support it was built on). */
 const struct dc_setup *dc_experiment_setup(const struct dc_experiment *ex);
+/* The experiment's model (its terms' storage: model.state). */
+const struct dc_model *dc_experiment_model(const struct dc_experiment *ex);
 
 /* The load schedule's increment of one grid step, eps_max / steps
  * (R_r - R_c) [mm]. */

@@ -457,7 +457,13 @@ int dc_analyze(const struct dc_params *p, const struct dc_analyze_opts *o, const
 	A.model = (struct dc_model){ .sheet = &A.su.sheet, .ring = &A.su.ring,
 	                             .params = &A.su.p, .fixed = A.su.support.fixed,
 	                             .nthreads = 1 };
+	rc = dc_model_terms_init(&A.model, err);
+	if (rc != DC_OK) {
+		dc_setup_free(&A.su);
+		return rc;
+	}
 	rc = analyse(&A, out, err);
+	dc_model_terms_free(&A.model);
 	*nsnap = A.nsnap;
 	if (A.obs_ready)
 		dc_obs_out_free(&A.obs);

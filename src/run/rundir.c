@@ -29,6 +29,7 @@
 #include "dcone/rundir.h"
 #include "terms/term.h"
 #include "protocol/protocol.h"
+#include "dcone/analysis.h"
 
 /* The files a run writes, relative to DIR: paths are built from this list
  * and mode FORCE clears exactly these (and the numbered files below). */
@@ -86,6 +87,7 @@ struct dc_rundir {
 	int x_last_step;         /* its step, -1 if none */
 	struct dc_obs_out obs;   /* the observables of every step so far */
 	int obs_ready;
+	struct dc_selfcheck *selfcheck;  /* the pass-through check of every step */
 	int lock_fd;             /* DIR/run.lock, held from open to close (-1: none) */
 	int made_dir;            /* 1: open created DIR */
 	char notes[4][DC_ERRLEN];   /* what open and the clearing said, for the log */
@@ -315,10 +317,11 @@ static int first_cone_step(const struct dc_rundir *r)
 static int term_columns(struct dc_rundir *r, const double *x, struct dc_column *cols)
 {
 	const struct dc_term_src src = { dc_experiment_sheet(r->ex), dc_experiment_ring(r->ex),
-	                                 &r->p };
+	                                 &r->p, dc_experiment_model(r->ex)->state };
 	const int n = src.sheet->n;
 	struct dc_term t[DC_NTERMS];
 	const int nt = dc_terms_bind(&src, t);
+	dc_terms_prepare(src.state, n, x, 0);
 	int nc = 0;
 	for (int pass = 0; pass < 2; pass++)
 		for (int k = 0; k < nt; k++) {
@@ -876,6 +879,10 @@ static int alloc_run(struct dc_rundir *r, const struct dc_checkpoint *ck, char *
 	if (rc != DC_OK)
 		return rc;
 	r->obs_ready = 1;
+	rc = dc_selfcheck_create(&r->selfcheck, dc_experiment_sheet(r->ex),
+	                         dc_params_self_radius(&r->p), err);
+	if (rc != DC_OK)
+		return rc;
 	if (ck) {
 		memcpy(r->rows, ck->rows, (size_t)ck->nrows * sizeof *r->rows);
 		r->nrows = ck->nrows;
@@ -896,6 +903,7 @@ static void rundir_free(struct dc_rundir *r)
 	free(r->prov);
 	if (r->obs_ready)
 		dc_obs_out_free(&r->obs);
+	dc_selfcheck_destroy(r->selfcheck);
 	if (r->lock_fd >= 0)
 		close(r->lock_fd);
 	free(r);
@@ -1070,6 +1078,27 @@ static void log_start(struct dc_rundir *r)
 }
 
 /* The steps left.  DC_OK at the last step, else as dc_rundir_run. */
+/* The pass-through check of the step just done (its row, the last, and
+ * st get its counts), and a warning in the log where the sheet passes
+ * through itself: an edge through a triangle, or, without self-contact,
+ * particles closer than self_radius (with it, those are its contacts). */
+static int check_pass_through(struct dc_rundir *r, struct dc_step *st, char *err)
+{
+	struct dc_selfcheck_result sc;
+	int rc = dc_selfcheck_run(r->selfcheck, dc_experiment_positions(r->ex), &sc, err);
+	if (rc != DC_OK)
+		return rc;
+	st->self_close = r->rows[r->nrows - 1].self_close = sc.n_close;
+	st->self_cross = r->rows[r->nrows - 1].self_cross = sc.n_cross;
+	if (sc.n_cross > 0 || (sc.n_close > 0 && !r->p.self_contact))
+		say(r, "warning: step %d (eps %.6g): the sheet passes through itself: %d lattice "
+		    "edges cross a lattice triangle, %d pairs of particles that are not lattice "
+		    "neighbours are closer than self_radius = %.6g mm%s", st->step, st->eps,
+		    sc.n_cross, sc.n_close, dc_params_self_radius(&r->p),
+		    r->p.self_contact ? " (in self-contact)" : " (self_contact = off)");
+	return DC_OK;
+}
+
 static int run_steps(struct dc_rundir *r, char *err)
 {
 	const struct dc_params *p = &r->p;
@@ -1089,6 +1118,8 @@ static int run_steps(struct dc_rundir *r, char *err)
 		double t0 = dc_now_seconds();
 		rc = dc_obs_out_step(&r->obs, st.step, st.eps, st.force, dc_experiment_positions(r->ex),
 		                     msg);
+		if (rc == DC_OK)
+			rc = check_pass_through(r, &st, msg);
 		double t1 = dc_now_seconds();
 		r->pt.observe += t1 - t0;
 		if (rc != DC_OK) {

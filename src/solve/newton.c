@@ -42,6 +42,12 @@ struct dc_newton {
 	struct dc_newton_times t;  /* of the current minimization */
 	unsigned long rng;      /* for the inverse-iteration start vector */
 	double *cg;             /* 4 ncol: conjugate gradients' work (on first use) */
+	/* the pairs H's pattern holds beyond the bonds' and triplets' (the
+	 * self-contact's: dc_model_pattern_pairs), and what the factorizations
+	 * of the patterns before this one cost */
+	int *extra;
+	int nextra;
+	struct dc_chol_tally tally_before;
 };
 
 /* Conjugate gradients (dc_newton_opts.pcg_max) stop at this relative
@@ -133,6 +139,7 @@ void dc_newton_destroy(struct dc_newton *w)
 		return;
 	dc_chol_destroy(w->chol);
 	dc_hess_free(&w->H);
+	free(w->extra);
 	free(w->b);
 	free(w->f);
 	free(w->xt);
@@ -153,10 +160,75 @@ static int eval(struct dc_newton *w, const struct dc_model *m, const double *x, 
 	return rc;
 }
 
-/* dc_model_hessian into w->H, timed. */
+/* The factorizations' and solves' cost so far, over every pattern. */
+static struct dc_chol_tally tally(const struct dc_newton *w)
+{
+	struct dc_chol_tally t = dc_chol_tally(w->chol);
+	t.factor += w->tally_before.factor;
+	t.solve += w->tally_before.solve;
+	t.n_solve += w->tally_before.n_solve;
+	return t;
+}
+
+/* The Hessian's pattern for x.  A term that couples pairs beyond the
+ * bonds and triplets (the self-contact) changes the pattern with x: where
+ * a pair it couples at x is not in H's pattern, H is built again with its
+ * candidates at x (dc_model_pattern_pairs) and the factorization analyses
+ * the new pattern (the factor held is lost).  force: at the start of a
+ * minimization, the candidates rebuilt from x and the pattern built again
+ * unless it holds exactly those, so that a minimization depends on its
+ * starting point alone (a resumed run repeats an uninterrupted one).
+ * Without such a term nothing is done.  On failure (out of memory) the
+ * pattern stays, and the Hessian lacks the new pairs' blocks. */
+static void follow_pattern(struct dc_newton *w, const struct dc_model *m, const double *x,
+                           int force)
+{
+	int *ij = NULL;
+	int np;
+	if (force) {
+		np = dc_model_pattern_pairs(m, x, 1, &ij);
+		if (np < 0 || (np == w->nextra && (np == 0 || memcmp(ij, w->extra,
+		                                                     2 * (size_t)np * sizeof *ij) == 0))) {
+			free(ij);
+			return;
+		}
+	} else {
+		if (dc_model_pattern_holds(m, x, &w->H))
+			return;
+		np = dc_model_pattern_pairs(m, x, 0, &ij);
+		if (np < 0)
+			return;
+	}
+	char err[DC_ERRLEN];
+	struct dc_hess H;
+	struct dc_chol *c = NULL;
+	if (dc_hess_build_pairs(&H, m->sheet, m->fixed, ij, np, err) != DC_OK) {
+		free(ij);
+		return;
+	}
+	const struct dc_csc A = { H.ncol, H.nnz, H.colp, H.rowi, H.val };
+	if (dc_chol_create(&c, &A, dc_model_eval_threads(m), err) != DC_OK) {
+		dc_hess_free(&H);
+		free(ij);
+		return;
+	}
+	w->tally_before = tally(w);
+	dc_chol_destroy(w->chol);
+	dc_hess_free(&w->H);
+	free(w->extra);
+	w->H = H;
+	w->A = A;
+	w->chol = c;
+	w->extra = ij;
+	w->nextra = np;
+}
+
+/* dc_model_hessian into w->H (its pattern first made to hold x's pairs),
+ * timed. */
 static void hessian(struct dc_newton *w, const struct dc_model *m, const double *x)
 {
 	double t0 = dc_now_seconds();
+	follow_pattern(w, m, x, 0);
 	dc_model_hessian(m, x, &w->H);
 	w->t.hessian += dc_now_seconds() - t0;
 	w->t.n_hessian++;
@@ -447,6 +519,11 @@ static enum next direction(struct state *s)
 	int cg_ok = 0;
 	if (s->cg) {
 		assemble(s);
+		if (!dc_chol_held(w->chol)) {
+			/* the pattern changed with x: no factor to precondition */
+			s->cg_off = 1;
+			return AGAIN;
+		}
 		gather(&w->H, w->f, s->tmp);
 		int its = 0, c = -1;
 		if (w->cg || (w->cg = malloc(4 * (size_t)nc * sizeof *w->cg)))
@@ -582,6 +659,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 	const int nc = w->H.ncol;
 	memset(r, 0, sizeof *r);
 	r->stable = -1;
+	follow_pattern(w, m, x, 1);
 	struct state s = { .w = w, .m = m, .o = o, .r = r, .err = err, .x = x,
 	                   .reuse = o->reuse && dc_chol_held(w->chol) };
 	s.p = malloc((size_t)nc * sizeof *s.p);
@@ -593,7 +671,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		return DC_ENOMEM;
 	}
 	memset(&w->t, 0, sizeof w->t);
-	const struct dc_chol_tally t0 = dc_chol_tally(w->chol);
+	const struct dc_chol_tally t0 = tally(w);
 	if (o->max_travel > 0.0)
 		memcpy(w->x0, x, 3 * (size_t)m->sheet->n * sizeof *x);
 	if (eval(w, m, x, w->f, &s.e) != DC_OK) {
@@ -603,7 +681,7 @@ int dc_newton_minimize(struct dc_newton *w, const struct dc_model *m, double *x,
 		while (iterate(&s) != STOP)
 			;
 	}
-	const struct dc_chol_tally t1 = dc_chol_tally(w->chol);
+	const struct dc_chol_tally t1 = tally(w);
 	w->t.factor = t1.factor - t0.factor;
 	w->t.solve = t1.solve - t0.solve;
 	w->t.n_solve = t1.n_solve - t0.n_solve;

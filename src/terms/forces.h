@@ -5,6 +5,8 @@
 #ifndef DCONE_FORCES_H
 #define DCONE_FORCES_H
 
+#include <math.h>
+
 #include "dcone/ring.h"
 #include "dcone/sheet.h"
 #include "linalg/hessian.h"
@@ -44,6 +46,49 @@ void dc_bend_hessian(const struct dc_triplets *t, const double *x,
 /* Adds each particle's bending energy (the whole triplet to its middle
  * particle) into e[n] (never zeroes it). */
 void dc_bend_per_particle(const struct dc_triplets *t, const double *x, double *e);
+
+/* ---- the contact law (the ring's and the self-contact's) --------------- */
+/* phi(delta) of a penetration delta > 0 [mm] and its first two derivatives:
+ *   Hooke:  phi = (k/2) delta^2                      k [N/mm]
+ *   Hertz:  phi = (2/5) k delta^(5/2)                k [N/mm^1.5]
+ * Hooke with a ramp w > 0: the stiffness grows linearly from 0 to k over
+ * 0 < delta < w, so that it is continuous at first contact:
+ *   delta < w:   phi = k delta^3 / (6 w)
+ *   delta >= w:  phi = (k/2) (delta - w/2)^2 + k w^2 / 24 */
+static inline double dc_contact_phi(enum dc_contact_law law, double k, double ramp,
+                                    double delta, double *d1, double *d2)
+{
+	if (law == DC_CONTACT_HERTZ) {
+		double sq = sqrt(delta);
+		*d1 = k * delta * sq;
+		*d2 = 1.5 * k * sq;
+		return 0.4 * k * delta * delta * sq;
+	}
+	const double w = ramp;
+	if (w > 0.0) {
+		if (delta < w) {
+			*d1 = 0.5 * k * delta * delta / w;
+			*d2 = k * delta / w;
+			return k * delta * delta * delta / (6.0 * w);
+		}
+		const double e = delta - 0.5 * w;
+		*d1 = k * e;
+		*d2 = k;
+		return 0.5 * k * e * e + k * w * w / 24.0;
+	}
+	*d1 = k * delta;
+	*d2 = k;
+	return 0.5 * k * delta * delta;
+}
+
+/* ---- self-contact (terms/self.c) --------------------------------------- */
+/* Pairs of particles whose rest distance is below this [mm] are lattice
+ * neighbours, never in self-contact (lattice spacing q0, contact radius r:
+ * docs/model.md, "Self-contact"). */
+static inline double dc_self_exclusion(double q0, double r)
+{
+	return fmax(2.5 * q0, r + q0);
+}
 
 /* ---- ring contact (the ring's geometry and law: dcone/ring.h) ---------- */
 /* Also reports, if not NULL, the number of particles in contact and the

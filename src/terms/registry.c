@@ -2,6 +2,8 @@
  * its order. */
 #include <string.h>
 
+#include "dcone/dcone.h"
+
 #include "terms/term.h"
 
 #define TERM_ENTRY(name, title) &dc_term_##name,
@@ -25,4 +27,37 @@ int dc_terms_bind(const struct dc_term_src *src, struct dc_term *t)
 			t[nt++] = (struct dc_term){ dc_term_registry[k], data, k };
 	}
 	return nt;
+}
+
+int dc_terms_create(const struct dc_term_src *src, void **state, char *err)
+{
+	for (int k = 0; k < DC_NTERMS; k++)
+		state[k] = NULL;
+	for (int k = 0; k < DC_NTERMS; k++) {
+		const struct dc_term_ops *o = dc_term_registry[k];
+		if (!o->create)
+			continue;
+		const int rc = o->create(src, &state[k], err);
+		if (rc != DC_OK) {
+			dc_terms_destroy(state);
+			return rc;
+		}
+	}
+	return DC_OK;
+}
+
+void dc_terms_destroy(void **state)
+{
+	for (int k = 0; k < DC_NTERMS; k++) {
+		if (state[k])
+			dc_term_registry[k]->destroy(state[k]);
+		state[k] = NULL;
+	}
+}
+
+void dc_terms_prepare(void *const *state, int n, const double *x, int force)
+{
+	for (int k = 0; state && k < DC_NTERMS; k++)
+		if (state[k])
+			dc_term_registry[k]->prepare(state[k], n, x, force);
 }

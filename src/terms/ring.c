@@ -13,31 +13,11 @@
 #include "terms/forces.h"
 #include "terms/term.h"
 
-/* phi(delta) and its first two derivatives with respect to delta. */
+/* phi(delta) and its first two derivatives (forces.h's law). */
 static inline double contact_law(const struct dc_ring *r, double delta,
                                  double *d1, double *d2)
 {
-	if (r->law == DC_CONTACT_HERTZ) {
-		double sq = sqrt(delta);
-		*d1 = r->k * delta * sq;
-		*d2 = 1.5 * r->k * sq;
-		return 0.4 * r->k * delta * delta * sq;
-	}
-	const double w = r->ramp;
-	if (w > 0.0) {
-		if (delta < w) {
-			*d1 = 0.5 * r->k * delta * delta / w;
-			*d2 = r->k * delta / w;
-			return r->k * delta * delta * delta / (6.0 * w);
-		}
-		const double e = delta - 0.5 * w;
-		*d1 = r->k * e;
-		*d2 = r->k;
-		return 0.5 * r->k * e * e + r->k * w * w / 24.0;
-	}
-	*d1 = r->k * delta;
-	*d2 = r->k;
-	return 0.5 * r->k * delta * delta;
+	return dc_contact_phi(r->law, r->k, r->ramp, delta, d1, d2);
 }
 
 /* Geometry of one particle: s = in-plane radius, u = s - R_t, w = z - z_t,

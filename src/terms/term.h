@@ -12,7 +12,14 @@
  * Hessian blocks added into H.  A term's items (bonds, triplets,
  * particles, ...) are numbered 0 .. count - 1: on T threads thread id
  * evaluates the id-th contiguous share of each term's items into its own
- * force array (dc_model_eval), so the result depends on T only. */
+ * force array (dc_model_eval), so the result depends on T only.
+ *
+ * A term that needs storage of its own (the self-contact's neighbour list)
+ * has create and destroy hooks: its storage is made once per model
+ * (dc_terms_create, which dc_model_terms_init calls) and given to bind in
+ * src->state; prepare brings it up to date for the positions about to be
+ * evaluated (the model calls it before each evaluation, on one thread);
+ * the evaluations themselves read it only. */
 #ifndef DCONE_TERMS_TERM_H
 #define DCONE_TERMS_TERM_H
 
@@ -32,6 +39,9 @@ struct dc_term_src {
 	const struct dc_sheet *sheet;
 	const struct dc_ring *ring;
 	const struct dc_params *params;
+	/* NULL, or DC_NTERMS: each term's storage by slot (NULL for a term
+	 * without create); a term that needs storage is off without it */
+	void *const *state;
 };
 
 /* Contact statistics of a term that has them (has_contact). */
@@ -99,6 +109,19 @@ struct dc_term_ops {
 	              const double *p, double alpha, double ftol, double *xt);
 	int (*follow)(const void *data, int n, const unsigned char *fixed, const double *x,
 	              double *xt);
+	/* Optional storage (NULL: none).  create: *state for src (where bind
+	 * would have the term on; may leave it NULL: off), DC_OK or a code with
+	 * err.  destroy: frees it.  prepare: brings it up to date for
+	 * positions x (n particles; force: rebuilt from x whether or not it
+	 * was still valid, so that what follows depends on x alone).  pairs:
+	 * the pairs of particles its Hessian may couple at x beyond the bonds'
+	 * and triplets' (prepared for x), each (ij[2t], ij[2t + 1]); in_contact
+	 * 1: only those coupled at x itself, 0: every candidate of its storage.
+	 * Returns their number and sets *ij (the storage's own array). */
+	int (*create)(const struct dc_term_src *src, void **state, char *err);
+	void (*destroy)(void *state);
+	void (*prepare)(void *state, int n, const double *x, int force);
+	int (*pairs)(void *state, const double *x, int in_contact, const int **ij);
 	/* The LAMMPS quantity that is its energy in the deck ("ebond"). */
 	const char *lammps_energy;
 	/* Writes its lines of each part of the LAMMPS deck (NULL: none; the
@@ -127,5 +150,13 @@ const struct dc_term_ops *dc_term_find(const char *name);
 /* Binds every registered term to src: the active ones into t (up to
  * DC_NTERMS), in registry order; returns their number. */
 int dc_terms_bind(const struct dc_term_src *src, struct dc_term *t);
+
+/* Each registered term's storage for src (state[DC_NTERMS], by slot; NULL
+ * for a term without create or off there).  On failure nothing is left
+ * allocated. */
+int dc_terms_create(const struct dc_term_src *src, void **state, char *err);
+void dc_terms_destroy(void **state);
+/* Every term's prepare (terms with storage) for positions x. */
+void dc_terms_prepare(void *const *state, int n, const double *x, int force);
 
 #endif /* DCONE_TERMS_TERM_H */

@@ -244,3 +244,23 @@ void tu_dense_chol_solve(const double *F, int n, double *b)
 		b[i] = s / F[(size_t)i * n + i];
 	}
 }
+
+void tu_fold(double *x, int n, double X_F, double a, double tilt)
+{
+	for (int i = 0; i < n; i++) {
+		double *p = x + 3 * i;
+		const double sx = p[0] - X_F;
+		if (sx <= 0.0)
+			continue;
+		const double th = sx / a;
+		if (th < M_PI) {
+			const double rr = a - p[2];
+			p[0] = X_F + rr * sin(th);
+			p[2] = a - rr * cos(th);
+		} else {
+			const double back = sx - M_PI * a;
+			p[0] = X_F - back;
+			p[2] = 2.0 * a - p[2] - tilt * back;
+		}
+	}
+}

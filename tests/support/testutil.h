@@ -53,6 +53,13 @@ double tu_rng_range(struct tu_rng *r, double lo, double hi); /* [lo, hi) */
 void tu_random_deform(const double *x0, int n, double amp, struct tu_rng *rng,
                       double *x);
 
+/* The sheet x (3n) beyond x = X_F folded back over itself: a hairpin about
+ * the line x = X_F, z = a (each particle keeps its height's distance from
+ * that line), its far side a layer at 2a - z (isometric for z = 0); tilt > 0
+ * lowers the far side further by tilt times its distance from the fold (so
+ * that it passes through the near one). */
+void tu_fold(double *x, int n, double X_F, double a, double tilt);
+
 /* A uniformly random rotation matrix (row-major 3x3) from a random unit
  * quaternion. */
 void tu_random_rotation(struct tu_rng *rng, double Q[9]);

@@ -22,6 +22,13 @@
 #include "testutil.h"
 #include "tmpdir.h"
 
+/* the header this build writes */
+static const char HEADER_NOW[] =
+	"step,eps,d,force,E_stretch,E_bend,E_contact,E_self,n_contact,max_penetration,"
+	"residual,iterations,converged,stable,n_shifted,eps_unstable,E_kin,time,self_close,"
+	"self_cross,seconds";
+/* the header before E_self, self_close and self_cross (optional columns:
+ * such a file still reads) */
 static const char HEADER[] =
 	"step,eps,d,force,E_stretch,E_bend,E_contact,n_contact,max_penetration,"
 	"residual,iterations,converged,stable,n_shifted,eps_unstable,E_kin,time,seconds";
@@ -110,7 +117,7 @@ static void test_table(void **state)
 		if (k > 0)
 			assert_true(c[k].trailing >= c[k - 1].trailing);
 	}
-	assert_string_equal(h, HEADER);
+	assert_string_equal(h, HEADER_NOW);
 	assert_string_equal(c[ncol - 1].name, "seconds");
 	assert_int_equal(c[ncol - 1].trailing, 1);
 }
@@ -140,8 +147,8 @@ static void test_round_trip(void **state)
 	assert_int_equal(l1, l2);
 	assert_memory_equal(t1, t2, l1);
 	/* first line is the header */
-	assert_int_equal(strncmp(t1, HEADER, strlen(HEADER)), 0);
-	assert_int_equal(t1[strlen(HEADER)], '\n');
+	assert_int_equal(strncmp(t1, HEADER_NOW, strlen(HEADER_NOW)), 0);
+	assert_int_equal(t1[strlen(HEADER_NOW)], '\n');
 	free(t1);
 	free(t2);
 	free(back);
@@ -175,7 +182,7 @@ static void test_empty_table(void **state)
 	assert_int_equal(dc_steps_csv_write(p, NULL, 0, NULL, 0, err), DC_OK);
 	size_t len;
 	char *t = tu_file_read(p, &len);
-	assert_int_equal(len, strlen(HEADER) + 1);
+	assert_int_equal(len, strlen(HEADER_NOW) + 1);
 	free(t);
 	struct dc_step *back = NULL;
 	int n = -1;
@@ -206,7 +213,7 @@ static void test_extra_columns(void **state)
 	 * field of every line */
 	size_t len;
 	char *t = tu_file_read(p, &len);
-	const char *want = "time,n_w,theta_c,seconds\n";
+	const char *want = "self_cross,n_w,theta_c,seconds\n";
 	char *nl = strchr(t, '\n');
 	assert_non_null(nl);
 	assert_int_equal(strncmp(nl + 1 - strlen(want), want, strlen(want)), 0);

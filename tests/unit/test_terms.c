@@ -3,8 +3,9 @@
  *   - every line of DC_TERMS has its table, under its name, with the
  *     hooks the model calls, and parameter keys the parameter table has;
  *     dc_term_find of an unknown name is NULL;
- *   - every term bound to a deformed sheet with a ring in contact (so
- *     that each one is active and not trivially zero): energy-only equals
+ *   - every term bound to a deformed sheet, partly folded onto itself,
+ *     with a ring in contact (so that each one is active and not
+ *     trivially zero, the self-contact too): energy-only equals
  *     the range's energy, the ranges [0, m) and [m, count) add up to the
  *     whole, the per-particle energies add up to it, its forces are
  *     -grad E and its Hessian is grad(-F) by central differences.
@@ -45,6 +46,7 @@ struct fixture {
 	struct dc_ring ring;
 	double *x;
 	struct dc_params p;
+	void *state[DC_NTERMS];   /* the terms' storage (dc_terms_create) */
 	struct dc_term t[DC_NTERMS];
 	int nt;
 };
@@ -52,8 +54,9 @@ static struct fixture fx;
 
 /* The parameters the terms are bound with: the defaults with the fixture's
  * sheet (h, q0, E), and every key a term reads that is 0 there (a term
- * off by default, as an optional force) set to 1, so that every
- * registered term is on and checked below, whatever its keys. */
+ * off by default, as an optional force) set to 1, and every off|on switch
+ * it reads set to on, so that every registered term is on and checked
+ * below, whatever its keys. */
 static void term_params(struct dc_params *p)
 {
 	char err[DC_ERRLEN];
@@ -67,6 +70,11 @@ static void term_params(struct dc_params *p)
 			if (i < 0)
 				continue;   /* test_registry names it */
 			const struct dc_param_info *pi = dc_params_info(i);
+			char val[64];
+			dc_params_format_value(p, i, val, sizeof val);
+			if (pi->type == DC_PARAM_ENUM && strcmp(val, "off") == 0 &&
+			    dc_params_set(p, NULL, *key, "on", "the test", err) != DC_OK)
+				fail_msg("%s", err);
 			if (pi->type != DC_PARAM_DOUBLE && pi->type != DC_PARAM_INT)
 				continue;
 			const char *field = (const char *)p + pi->offset;
@@ -76,6 +84,11 @@ static void term_params(struct dc_params *p)
 				fail_msg("%s", err);
 		}
 }
+
+/* The sheet beyond x = FOLD_X folded back over itself (tu_fold, a hairpin
+ * of radius FOLD_A, the deformation kept), so that its two layers, about
+ * 2 FOLD_A apart, are in self-contact (radius 1 = q0 below). */
+static const double FOLD_X = 2.5, FOLD_A = 0.35;
 
 static int setup(void **state)
 {
@@ -99,8 +112,14 @@ static int setup(void **state)
 			m++;
 		}
 	fx.ring.z_t = zs / m + 0.5 * fx.ring.reach;
+	tu_fold(fx.x, fx.s.n, FOLD_X, FOLD_A, 0.0);
 	term_params(&fx.p);
-	const struct dc_term_src src = { &fx.s, &fx.ring, &fx.p };
+	char err[DC_ERRLEN];
+	const struct dc_term_src made = { &fx.s, &fx.ring, &fx.p, NULL };
+	if (dc_terms_create(&made, fx.state, err) != DC_OK)
+		fail_msg("%s", err);
+	dc_terms_prepare(fx.state, fx.s.n, fx.x, 1);
+	const struct dc_term_src src = { &fx.s, &fx.ring, &fx.p, fx.state };
 	fx.nt = dc_terms_bind(&src, fx.t);
 	return 0;
 }
@@ -108,6 +127,7 @@ static int setup(void **state)
 static int teardown(void **state)
 {
 	(void)state;
+	dc_terms_destroy(fx.state);
 	free(fx.x);
 	dc_sheet_free(&fx.s);
 	return 0;
@@ -151,7 +171,7 @@ static void test_registry(void **state)
 	for (int k = 0; k < fx.nt; k++)
 		assert_int_equal(fx.t[k].slot, k);
 	/* without a ring: the ring's contact is not bound */
-	const struct dc_term_src bare = { &fx.s, NULL, &fx.p };
+	const struct dc_term_src bare = { &fx.s, NULL, &fx.p, fx.state };
 	struct dc_term t[DC_NTERMS];
 	const int nb = dc_terms_bind(&bare, t);
 	assert_int_equal(nb, DC_NTERMS - 1);
@@ -288,7 +308,20 @@ static void test_hessian(void **state)
 	const int n = fx.s.n;
 	char err[DC_ERRLEN];
 	struct dc_hess H;
-	assert_int_equal(dc_hess_build(&H, &fx.s, fx.s.clamped, err), DC_OK);
+	/* the pattern with the pairs the terms couple beyond the lattice's */
+	int *extra = NULL, nextra = 0;
+	for (int k = 0; k < DC_NTERMS; k++) {
+		const struct dc_term_ops *o = dc_term_registry[k];
+		const int *ij;
+		const int np = fx.state[k] && o->pairs ? o->pairs(fx.state[k], fx.x, 0, &ij) : 0;
+		extra = realloc(extra, 2 * (size_t)(nextra + np + 1) * sizeof *extra);
+		assert_non_null(extra);
+		if (np > 0)
+			memcpy(extra + 2 * nextra, ij, 2 * (size_t)np * sizeof *extra);
+		nextra += np;
+	}
+	assert_int_equal(dc_hess_build_pairs(&H, &fx.s, fx.s.clamped, extra, nextra, err), DC_OK);
+	free(extra);
 	double *x = malloc(3 * (size_t)n * sizeof *x);
 	double *fp = malloc(3 * (size_t)n * sizeof *fp), *fm = malloc(3 * (size_t)n * sizeof *fm);
 	double *d1 = malloc(3 * (size_t)n * sizeof *d1), *d2 = malloc(3 * (size_t)n * sizeof *d2);
