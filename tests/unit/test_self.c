@@ -11,8 +11,11 @@
  *     lifted by D): the energy is the law's phi(r - D) times the pairs
  *     that are not excluded, for Hooke, Hooke with a ramp and Hertz, and
  *     the same with the layers exchanged, forces mirrored, net force zero;
+ *   - forces against the energy and the Hessian against the forces by
+ *     central differences, for each law, on those layers with noise;
  *   - the check: a sheet folded onto itself close but apart has no
- *     crossing; the same fold pushed through itself is detected.
+ *     crossing; the same fold pushed through itself is detected;
+ *   - Newton on a sheet pressed onto itself.
  * Tolerances: sums of at most a few hundred terms of size S, each off by a
  * few ulps: 64 eps S. */
 #include <math.h>
@@ -309,6 +312,125 @@ static void test_check_fold(void **state)
 	dc_sheet_free(&s);
 }
 
+/* ---- forces = -grad E, Hessian = grad(-F) for each law ----------------
+ * The two layers with noise (every pair in contact at delta = 0.5 +- 0.1,
+ * away from the laws' kinks at 0 and at the ramp's end), by central
+ * differences with test_terms.c's bounds: round-off r / h (r from the
+ * energy's scale) plus 4 |D(2h) - D(h)| for the truncation. */
+enum { C_ROUND = 16 };
+static const double STEP = 1e-6;
+
+struct fd_ctx {
+	struct bound *b;
+	int n;
+};
+
+static double fd_energy(void *ctx, const double *x, double *f)
+{
+	const struct fd_ctx *c = ctx;
+	return energy(c->b, c->n, x, f);
+}
+
+static double fd_energy_only(void *ctx, const double *x, double *f)
+{
+	const struct fd_ctx *c = ctx;
+	(void)f;
+	return energy(c->b, c->n, x, NULL);
+}
+
+static double fd_tol(double d_h, double d_2h, double r, double h)
+{
+	return r / h + 4.0 * fabs(d_2h - d_h);
+}
+
+static void fd_case(const char *law, double ramp)
+{
+	char err[DC_ERRLEN];
+	struct dc_sheet s;
+	tu_sheet_build(&s, R_P, Q0, 1.0, E_MOD, THICK);
+	const int n = s.n, n3 = 3 * n;
+	double *x = malloc(n3 * sizeof *x), *f = malloc(n3 * sizeof *f);
+	double *scr = malloc(n3 * sizeof *scr), *fm = malloc(n3 * sizeof *fm);
+	double *d1 = malloc(n3 * sizeof *d1), *d2 = malloc(n3 * sizeof *d2);
+	assert_non_null(x);
+	assert_non_null(f);
+	assert_non_null(scr);
+	assert_non_null(fm);
+	assert_non_null(d1);
+	assert_non_null(d2);
+	two_layers(&s, 1.0, 1, x);
+	struct tu_rng rng;
+	tu_rng_seed(&rng, 9);
+	for (int i = 0; i < n3; i++)
+		x[i] += tu_rng_range(&rng, -0.03, 0.03);
+	struct bound b;
+	bind_self(&b, &s, 1.0, law, 2.0, ramp, x);
+	struct fd_ctx c = { &b, n };
+	const double E = fd_energy(&c, x, f);
+	assert_true(E > 0.0);
+	const double r_e = 2 * C_ROUND * TU_EPS * (n + 1) * E;
+	for (int q = 0; q < n3; q++) {
+		const double a = tu_fd_energy(fd_energy_only, &c, x, q, STEP, scr);
+		const double a2 = tu_fd_energy(fd_energy_only, &c, x, q, 2 * STEP, scr);
+		const double tol = fd_tol(a, a2, r_e, STEP) + C_ROUND * TU_EPS * fabs(f[q]);
+		if (!(fabs(-a - f[q]) <= tol))
+			fail_msg("%s: coordinate %d: F = %.17g, by differences %.17g (bound %.3g)",
+			         law, q, f[q], -a, tol);
+	}
+	/* the Hessian in a pattern with the term's pairs */
+	const int *ij;
+	const int np = dc_term_self.pairs(b.state[DC_TERM_self], x, 0, &ij);
+	struct dc_hess H;
+	assert_int_equal(dc_hess_build_pairs(&H, &s, s.clamped, ij, np, err), DC_OK);
+	dc_hess_zero(&H);
+	b.t.ops->hessian(b.t.data, n, x, &H, 1);
+	const double fscale = tu_max_abs(f, n3);
+	double hmax = 0.0;
+	for (int col = 0; col < H.ncol; col++) {
+		const int qc = 3 * H.part[col / 3] + col % 3;
+		tu_fd_force(fd_energy, &c, x, qc, STEP, n3, scr, fm, d1);
+		tu_fd_force(fd_energy, &c, x, qc, 2 * STEP, n3, scr, fm, d2);
+		for (int row = 0; row < H.ncol; row++) {
+			const int qr = 3 * H.part[row / 3] + row % 3;
+			const double fd = -d1[qr];
+			if (!tu_hess_has(&H, row, col)) {
+				if (fd != 0.0)
+					fail_msg("%s: entry (%d, %d) outside the pattern, %.3g by "
+					         "differences", law, row, col, fd);
+				continue;
+			}
+			const double an = dc_hess_get(&H, row, col);
+			const double tol = fd_tol(d1[qr], d2[qr], 2 * C_ROUND * TU_EPS * n * fscale,
+			                          STEP) + C_ROUND * TU_EPS * fabs(an);
+			hmax = fmax(hmax, fabs(an));
+			if (!(fabs(fd - an) <= tol))
+				fail_msg("%s: Hessian (%d, %d) = %.17g, by differences %.17g (bound "
+				         "%.3g)", law, row, col, an, fd, tol);
+		}
+	}
+	assert_true(hmax > 0.0);
+	print_message("%s (ramp %g): E %.6g, %d candidate pairs, max |H| %.3g\n", law, ramp, E,
+	              np, hmax);
+	dc_hess_free(&H);
+	unbind(&b);
+	free(x);
+	free(f);
+	free(scr);
+	free(fm);
+	free(d1);
+	free(d2);
+	dc_sheet_free(&s);
+}
+
+static void test_fd(void **state)
+{
+	(void)state;
+	fd_case("hooke", 0.0);
+	fd_case("hooke", 0.2);
+	fd_case("hooke", 0.8);
+	fd_case("hertz", 0.0);
+}
+
 /* Newton on a sheet pressed onto itself: the hairpin's layers pushed
  * together by opposite forces (net zero), held apart by the self-contact,
  * its pairs in and out of contact as the iteration goes (so the Hessian's
@@ -392,6 +514,7 @@ int main(void)
 		cmocka_unit_test(test_flat),
 		cmocka_unit_test(test_deformed),
 		cmocka_unit_test(test_two_layers),
+		cmocka_unit_test(test_fd),
 		cmocka_unit_test(test_check_fold),
 		cmocka_unit_test(test_newton),
 	};
