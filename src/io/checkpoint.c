@@ -470,11 +470,10 @@ static int parse(const char *path, const unsigned char *b, size_t len,
 	c.off += siglen;
 	if (siglen != siglen_here || memcmp(fsig, sig, siglen) != 0) {
 		if (err)
-			snprintf(err, DC_ERRLEN, "checkpoint %s stores step rows with "
-			         "columns '%.*s'; this build's are '%.200s' (it was written by "
-			         "a dcone whose steps.csv has other columns: start the run again "
-			         "with --force)", path, (int)(siglen < 200 ? siglen : 200), fsig,
-			         sig);
+			snprintf(err, DC_ERRLEN, "checkpoint %s was written by a dcone with other "
+			         "steps.csv columns (start the run again with --force): it stores "
+			         "step rows with columns '%.*s'; this build's are '%.200s'", path,
+			         (int)(siglen < 200 ? siglen : 200), fsig, sig);
 		free(sig);
 		return DC_EIO;
 	}
