@@ -67,6 +67,10 @@ struct dc_step {
 	                          the branch from the tracked predictor and was
 	                          done again from the plain secant (iterations
 	                          and times include both) */
+	/* the gauge of the support's rigid modes (none: both 0): its largest
+	 * reaction [N], and the largest it may be where every mode has no
+	 * stiffness at all, at this residual (above it: the gauge did work) */
+	double gauge_reaction, gauge_bound;
 	double correction;     /* largest distance of a free particle from the
 	                          step's initial guess [mm] */
 	int snap;              /* 1: correction > DC_SNAP_CORRECTION dd: the

@@ -37,7 +37,7 @@ enum dc_on_fail { DC_ON_FAIL_CONTINUE = 0, DC_ON_FAIL_STOP = 1 };
  * authors' damped molecular dynamics (src/solve/damped.c), each row the
  * state when the clamp, moving at pull_speed, reaches that row's d. */
 /* The supports (src/support/registry.c lists their implementations). */
-enum dc_support_kind { DC_SUPPORT_CLAMP = 0 };
+enum dc_support_kind { DC_SUPPORT_CLAMP = 0, DC_SUPPORT_INDENT = 1 };
 enum dc_protocol { DC_PROTOCOL_QUASISTATIC = 0, DC_PROTOCOL_DAMPED = 1 };
 /* The ring's contact law (terms/forces.h). */
 enum dc_contact_law { DC_CONTACT_HOOKE = 0, DC_CONTACT_HERTZ = 1 };

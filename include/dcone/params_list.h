@@ -28,7 +28,12 @@ X(DOUBLE, R_r, "mm", "15", SCALE, NULL,
 X(DOUBLE, R_c, "mm", "11", SCALE0, NULL,
   "clamp radius (0: the centre particle only)")
 X(ENUM, support, "-", "clamp", NAME, support_names,
-  "how the load acts: clamp (the disk r <= R_c moved rigidly by d)")
+  "how the load acts: clamp (the disk r <= R_c moved rigidly by d), indent (a rigid "
+  "indenter pushes the free sheet's centre by d; R_c = 0)")
+X(DOUBLE, indenter_radius, "mm", "0", SCALE0, NULL,
+  "support = indent: the indenter's sphere radius (0: a point force on the centre particle)")
+X(DOUBLE, indenter_k, "N/mm^2", "auto", SCALE0, NULL,
+  "support = indent: the indenter's stiffness K, E = (K/3) delta^3 (LAMMPS fix indent)")
 X(DOUBLE, h, "mm", "0.075", SCALE, NULL,
   "sheet thickness")
 X(DOUBLE, E, "MPa", "3600", SCALE, NULL,

@@ -10,7 +10,8 @@
 #define DC_TERMS(X) \
 	X(stretch, "stretching energy") \
 	X(bend, "bending energy") \
-	X(contact, "ring contact energy")
+	X(contact, "ring contact energy") \
+	X(indenter, "indenter contact energy")
 
 enum {
 #define DC_TERM_SLOT_(name, title) DC_TERM_##name,

@@ -7,7 +7,7 @@ drift apart.
 
 STEPS = {
     "step": "", "eps": "", "d": "mm", "force": "N",
-    "E_stretch": "mJ", "E_bend": "mJ", "E_contact": "mJ",
+    "E_stretch": "mJ", "E_bend": "mJ", "E_contact": "mJ", "E_indenter": "mJ",
     "n_contact": "", "max_penetration": "mm", "residual": "N",
     "iterations": "", "converged": "", "stable": "", "n_shifted": "",
     "eps_unstable": "", "E_kin": "mJ", "time": "ms",

@@ -185,6 +185,7 @@ int dc_driver_create(struct dc_driver **dp, const struct dc_case *c, char *err)
 	d->model.ring = dc_experiment_ring(d->ex);
 	d->model.params = dc_experiment_params(d->ex);
 	d->model.fixed = dc_experiment_setup(d->ex)->support.fixed;
+	d->model.gauge = &dc_experiment_setup(d->ex)->gauge;
 	d->model.nthreads = 1;
 	*dp = d;
 	return DC_OK;
@@ -409,6 +410,7 @@ const double *dc_driver_positions(const struct dc_driver *d)
 int dc_driver_forces(struct dc_driver *d, double *f, double *energies, char *err)
 {
 	struct dc_energy e;
+	d->model.load = dc_experiment_load(d->ex);
 	int rc = dc_model_eval(&d->model, dc_experiment_positions(d->ex), f, &e);
 	if (rc != DC_OK) {
 		snprintf(err, DC_ERRLEN, "the forces could not be evaluated: %s", dc_strerror(rc));

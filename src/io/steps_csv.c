@@ -21,13 +21,19 @@
 #define STEP_COL_OPTIONAL(field, unit, doc) \
 	{ #field, unit, doc, DC_COL_DOUBLE, offsetof(struct dc_step, field), 0, 1 }
 
+enum { DC_TERMS_FIRST = 3 };
+
 static const struct dc_step_column COLUMNS[] = {
 	STEP_COL(step, DC_COL_INT, "", "load step, 0 is the flat sheet", 0),
 	STEP_COL(eps, DC_COL_DOUBLE, "", "confinement eps = d / (R_r - R_c)", 0),
 	STEP_COL(d, DC_COL_DOUBLE, "mm", "height of the clamp above the ring's plane of contact", 0),
 	STEP_COL(force, DC_COL_DOUBLE, "N", "reaction on the clamp, dE/dd", 0),
-	/* the energy terms' columns E_NAME (dcone/terms.h) */
-#define TERM_COL(name, title) STEP_COL(E_##name, DC_COL_DOUBLE, "mJ", title, 0),
+	/* the energy terms' columns E_NAME (dcone/terms.h); those of terms
+	 * added after the first DC_TERMS_FIRST (stretch, bend, contact) may
+	 * be absent from a file written before them, which reads as NAN */
+#define TERM_COL(name, title) \
+	{ "E_" #name, "mJ", title, DC_COL_DOUBLE, offsetof(struct dc_step, E_##name), 0, \
+	  (int)DC_TERM_##name >= (int)DC_TERMS_FIRST },
 	DC_TERMS(TERM_COL)
 #undef TERM_COL
 	STEP_COL(n_contact, DC_COL_INT, "", "particles touching the ring", 0),

@@ -480,7 +480,7 @@ int dc_lammps_write_deck(const char *path, const struct dc_params *p,
                          const struct dc_lammps_derived *dv, char *err)
 {
 	struct deck_ctx c = { p, s, ring, o, dv, .nt = 0 };
-	const struct dc_term_src src = { s, ring, p };
+	const struct dc_term_src src = { s, ring, p, 0.0 };
 	c.nt = dc_terms_bind(&src, c.t);
 	memset(c.on, 0, sizeof c.on);
 	for (int k = 0; k < c.nt; k++)
@@ -494,6 +494,13 @@ int dc_lammps_export(const char *dir, const struct dc_setup *su,
 	const struct dc_params *p = &su->p;
 	const struct dc_sheet *s = &su->sheet;
 	const struct dc_ring *ring = &su->ring;
+	/* the deck moves a clamp group; an indenter (fix indent) it does not
+	 * write yet */
+	if (p->support == DC_SUPPORT_INDENT) {
+		snprintf(err, DC_ERRLEN, "export-lammps writes the deck of a clamped sheet: "
+		         "support = indent is not exported yet");
+		return DC_EINVAL;
+	}
 	struct dc_lammps_opts oo = *o;
 	struct dc_lammps_derived dv;
 	char path[4096];

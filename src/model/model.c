@@ -11,6 +11,7 @@
 #include "model/model.h"
 #include "dcone/dcone.h"
 #include "model/model.h"
+#include "support/gauge.h"
 #include "terms/term.h"
 
 #ifdef _OPENMP
@@ -25,7 +26,7 @@ int dc_model_threads(const struct dc_model *m)
 /* The model's terms: the registered ones bound to its sheet and ring. */
 static int bound_terms(const struct dc_model *m, struct dc_term *t)
 {
-	const struct dc_term_src src = { m->sheet, m->ring, m->params };
+	const struct dc_term_src src = { m->sheet, m->ring, m->params, m->load };
 	return dc_terms_bind(&src, t);
 }
 
@@ -179,6 +180,10 @@ int dc_model_eval(const struct dc_model *m, const double *x, double *f,
 	for (int k = 1; k < DC_NTERMS; k++)
 		E += e->term[k];
 	e->total = E + e->external;
+	if (m->gauge && m->gauge->n) {
+		e->gauge = dc_gauge_eval(m->gauge, x, f);
+		e->total += e->gauge;
+	}
 	return isfinite(e->total) ? DC_OK : DC_ENAN;
 }
 
@@ -190,6 +195,14 @@ int dc_model_hessian(const struct dc_model *m, const double *x, struct dc_hess *
 	dc_hess_zero(H);
 	for (int k = 0; k < nt; k++)
 		t[k].ops->hessian(t[k].data, m->sheet->n, x, H, T);
+	const struct dc_gauge *g = m->gauge;
+	for (int c = 0; g && c < g->n; c++) {
+		double B[9];
+		for (int a = 0; a < 3; a++)
+			for (int b = 0; b < 3; b++)
+				B[3 * a + b] = g->k * g->dir[c][a] * g->dir[c][b];
+		dc_hess_add_diag(H, g->part[c], B);
+	}
 	return DC_OK;
 }
 
@@ -198,6 +211,8 @@ void dc_model_trial(const struct dc_model *m, const struct dc_hess *H, const dou
 {
 	struct dc_term t[DC_NTERMS];
 	const int nt = bound_terms(m, t);
+	if (m->gauge && m->gauge->n_soft)
+		dc_gauge_turn(m->gauge, H->nfree, H->part, x, p, alpha, xt);
 	for (int k = 0; k < nt; k++)
 		if (t[k].ops->trial)
 			t[k].ops->trial(t[k].data, H->nfree, H->part, x, p, alpha, ftol, xt);

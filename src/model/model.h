@@ -2,8 +2,9 @@
  * bound to a set-up (the sheet and an optional ring: a term the set-up does
  * not have is left out), an optional external force, and the set of
  * constrained particles.
- *   E(x) = sum over the terms of E_term - f_ext . x
- * (today E_stretch + E_bend + E_contact).
+ *   E(x) = sum over the terms of E_term + E_gauge - f_ext . x
+ * (today E_stretch + E_bend + E_contact; E_gauge: the gauge of the
+ * support's rigid modes, support/gauge.h, where it has any).
  */
 #ifndef DCONE_MODEL_H
 #define DCONE_MODEL_H
@@ -25,6 +26,7 @@ struct dc_energy {
 		};
 	};
 	double external;  /* -f_ext . x [mJ] */
+	double gauge;     /* E_gauge [mJ] (support/gauge.h) */
 	double total;
 	/* from the term that has contact statistics (the ring's contact): */
 	int n_contact;    /* particles in contact */
@@ -32,6 +34,7 @@ struct dc_energy {
 };
 
 struct dc_params;
+struct dc_gauge;
 
 struct dc_model {
 	const struct dc_sheet *sheet;
@@ -39,6 +42,11 @@ struct dc_model {
 	const struct dc_params *params; /* NULL: terms that need parameters
 	                                   beyond the sheet and ring are off */
 	const double *f_ext;            /* NULL or 3n external forces [N] */
+	const struct dc_gauge *gauge;   /* NULL or the gauge of the support's
+	                                   rigid modes (support/gauge.h) */
+	double load;                    /* the support's load d [mm] (the
+	                                   indenter's travel), set where the
+	                                   protocol places the support */
 	const unsigned char *fixed;     /* n: constrained particles */
 	int nthreads;                   /* 0: OpenMP default */
 	/* Forces on more than one thread: each thread but the first adds its

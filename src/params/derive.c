@@ -96,6 +96,14 @@ static double hold_at_eps_auto(const struct dc_params *p) { return p->eps_max; }
 #define OMEGA_MIN_READS READS(DC_ROW_bend_factor, DC_ROW_E, DC_ROW_h, DC_ROW_q0, \
 	DC_ROW_md_mass, DC_ROW_R_p, DC_ROW_R_c)
 
+/* The indenter's stiffness where there is one: 100 E, so that its
+ * penetration (F/K)^(1/2) under a force F is 1.7e-3 mm at 1 N on the
+ * default sheet and its stiffness 2 (K F)^(1/2) that of the ring's contact
+ * (contact_k, 1.4e3 N/mm) there. */
+static double indenter_k_auto(const struct dc_params *p) { return 100.0 * p->E; }
+
+static int indenting(const struct dc_params *p) { return p->support == DC_SUPPORT_INDENT; }
+
 static const struct dc_derivation derivations[] = {
 	{ DC_ROW_q0, "10 h", READS(DC_ROW_h), DC_DERIVE_SIZES, q0_auto, NULL },
 	{ DC_ROW_cone_touch, "h/4", READS(DC_ROW_h), DC_DERIVE_SIZES, cone_touch_auto, NULL },
@@ -107,6 +115,8 @@ static const struct dc_derivation derivations[] = {
 	{ DC_ROW_contact_ramp, "1e-5 h damped, 0 (none) quasistatic", READS(DC_ROW_h),
 	  DC_DERIVE_LAST, contact_ramp_auto, damped_hooke },
 	{ DC_ROW_max_step, "q0", READS(DC_ROW_q0), DC_DERIVE_LAST, max_step_auto, NULL },
+	{ DC_ROW_indenter_k, "100 E for support = indent, 0 (none) otherwise",
+	  READS(DC_ROW_E, DC_ROW_support), DC_DERIVE_LAST, indenter_k_auto, indenting },
 	{ DC_ROW_md_mass, "rho h (sqrt3/2) q0^2, rho = 1.39e-3 g/mm^3 (PET)",
 	  READS(DC_ROW_h, DC_ROW_q0), DC_DERIVE_DAMPED, md_mass_auto, NULL },
 	{ DC_ROW_md_dt, "0.5/omega_max, omega_max^2 = (24 k_bond + 36 k_bend/q0^2 + "

@@ -18,7 +18,7 @@
 static const char *const law_names[] = { "hooke", "hertz", NULL };
 static const char *const solver_names[] = { "newton", "fire", NULL };
 static const char *const on_fail_names[] = { "continue", "stop", NULL };
-static const char *const support_names[] = { "clamp", NULL };
+static const char *const support_names[] = { "clamp", "indent", NULL };
 static const char *const protocol_names[] = { "quasistatic", "damped", NULL };
 static const char *const predictor_names[] = { "guarded", "secant", NULL };
 static const char *const cone_angle_names[] = { "ring", "sheet", NULL };
@@ -28,7 +28,7 @@ static const char *const off_on_names[] = { "off", "on", NULL };
 _Static_assert(DC_CONTACT_HOOKE == 0 && DC_CONTACT_HERTZ == 1, "law_names order");
 _Static_assert(DC_SOLVER_NEWTON == 0 && DC_SOLVER_FIRE == 1, "solver_names order");
 _Static_assert(DC_ON_FAIL_CONTINUE == 0 && DC_ON_FAIL_STOP == 1, "on_fail_names order");
-_Static_assert(DC_SUPPORT_CLAMP == 0, "support_names order");
+_Static_assert(DC_SUPPORT_CLAMP == 0 && DC_SUPPORT_INDENT == 1, "support_names order");
 _Static_assert(DC_PROTOCOL_QUASISTATIC == 0 && DC_PROTOCOL_DAMPED == 1, "protocol_names order");
 _Static_assert(DC_PREDICTOR_GUARDED == 0 && DC_PREDICTOR_SECANT == 1, "predictor_names order");
 _Static_assert(DC_CONE_ANGLE_RING == 0 && DC_CONE_ANGLE_SHEET == 1, "cone_angle_names order");
@@ -674,6 +674,17 @@ static int resolve(struct dc_params *p, struct dc_params_prov *prov, char *err)
 		if (!rule_ok(&table[i], v))
 			return rule_error(p, prov, i, err);
 	}
+	/* support = indent has no clamp: the load's span R_r - R_c is R_r
+	 * (eps = d / R_r), R_c's default 0 there */
+	if (p->support == DC_SUPPORT_INDENT && p->R_c != 0.0) {
+		if (prov && prov->where[DC_ROW_R_c][0])
+			return refuse(err, prov, ROWS(DC_ROW_R_c, DC_ROW_support),
+			              "R_c = %.15g must be 0 for support = indent: the indenter "
+			              "holds no particle (eps = d / R_r)", p->R_c);
+		p->R_c = 0.0;
+		if (prov)
+			snprintf(prov->where[DC_ROW_R_c], DC_WHERE_LEN, "support = indent (no clamp)");
+	}
 	if ((rc = derive_stage(p, prov, DC_DERIVE_SIZES, err)) != DC_OK ||
 	    (rc = check_sizes(p, prov, err)) != DC_OK ||
 	    (rc = derive_stage(p, prov, DC_DERIVE_REACH, err)) != DC_OK ||
@@ -732,7 +743,7 @@ int dc_params_fingerprinted(int i)
  * written only where it differs from its default, so that a run started
  * before the key existed (which had that default's behaviour) still resumes,
  * and a new key at its default changes no existing fingerprint. */
-static const char *const late_keys[] = { "support", NULL };
+static const char *const late_keys[] = { "support", "indenter_radius", "indenter_k", NULL };
 
 static int late_key(const char *key)
 {

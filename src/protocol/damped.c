@@ -41,6 +41,13 @@ static int damped_create(void **state, const struct dc_protocol_env *env, char *
 	const struct dc_params *p = &env->su->p;
 	const int n = env->su->sheet.n;
 	const size_t n3 = 3 * (size_t)n;
+	/* the integrator moves the held particles between two loads (as the
+	 * clamp moves); an indenter's travel it does not move yet */
+	if (p->support == DC_SUPPORT_INDENT) {
+		snprintf(err, DC_ERRLEN, "protocol = damped does not move an indenter: "
+		         "support = indent runs with protocol = quasistatic");
+		return DC_EINVAL;
+	}
 	struct damped *m = calloc(1, sizeof *m);
 	if (m) {
 		m->v = calloc(n3, sizeof *m->v);
@@ -122,9 +129,10 @@ static int damped_next(void *state, int k, struct dc_step *st, char *err)
 		m->md_step += nsteps;
 		st->iterations = (int)(nsteps < INT_MAX ? nsteps : INT_MAX);
 	}
-	st->force = dc_support_force(&m->env.su->support, m->fmd);
+	st->force = dc_support_force(&m->env.su->support, d, pa->x, m->fmd);
 	dc_step_energies(st, &r.e);
 	st->residual = r.residual;
+	dc_step_gauge(st, m->env.su, pa->x);
 	st->E_kin = r.E_kin;
 	st->time = (double)m->md_step * m->md.dt;
 	/* "converged": the dynamics stayed finite (a damped row is a state

@@ -44,6 +44,7 @@ int dc_experiment_create(struct dc_experiment **exp, const struct dc_params *p, 
 	ex->model.ring = &ex->su.ring;
 	ex->model.params = &ex->su.p;
 	ex->model.fixed = ex->su.support.fixed;
+	ex->model.gauge = &ex->su.gauge;
 	ex->model.nthreads = p->threads;
 	rc = dc_model_threads_init(&ex->model, err);
 	if (rc != DC_OK) {
@@ -90,6 +91,19 @@ void dc_step_energies(struct dc_step *st, const struct dc_energy *e)
 	memcpy(st->E, e->term, sizeof st->E);
 	st->n_contact = e->n_contact;
 	st->max_penetration = e->max_pen;
+}
+
+double dc_experiment_load(const struct dc_experiment *ex)
+{
+	return ex->path.d;
+}
+
+void dc_step_gauge(struct dc_step *st, const struct dc_setup *su, const double *x)
+{
+	st->gauge_reaction = st->gauge_bound = 0.0;
+	if (su->gauge.n)
+		st->gauge_reaction = dc_gauge_check(&su->gauge, &su->sheet, su->support.fixed, x,
+		                                    st->residual, &st->gauge_bound);
 }
 
 int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
@@ -158,6 +172,7 @@ int dc_experiment_set_state(struct dc_experiment *ex, const struct dc_exp_state 
 	memcpy(ex->path.x_prev, s->x_prev, n3 * sizeof *ex->path.x_prev);
 	ex->path.d = s->d;
 	ex->path.d_prev = s->d_prev;
+	ex->model.load = s->d;
 	ex->next = s->next_step;
 	return DC_OK;
 }

@@ -56,6 +56,13 @@ const struct dc_protocol_ops *dc_protocol_of(const struct dc_params *p, char *er
 /* A row's energies, contacts and penetration from the model's e. */
 void dc_step_energies(struct dc_step *st, const struct dc_energy *e);
 
+/* A row's gauge reaction and its bound (support/gauge.h) at x, from its
+ * residual. */
+void dc_step_gauge(struct dc_step *st, const struct dc_setup *su, const double *x);
+
+/* The load d [mm] of the experiment's current positions (its path's). */
+double dc_experiment_load(const struct dc_experiment *ex);
+
 /* The experiment's set-up (the sheet, ring and support it was built on). */
 const struct dc_setup *dc_experiment_setup(const struct dc_experiment *ex);
 

@@ -106,6 +106,7 @@ static int predict(struct quasistatic *q, int from_flat, double d, int track)
 			moved = dc_model_follow(q->env.model, pa->x, q->x_try);
 	}
 	dc_support_place(&su->support, d, q->x_try);
+	q->env.model->load = d;
 	memcpy(q->x_pred, q->x_try, 3 * (size_t)n * sizeof *q->x_pred);
 	return moved;
 }
@@ -113,6 +114,12 @@ static int predict(struct quasistatic *q, int from_flat, double d, int track)
 /* Largest distance of a free particle of x from the predictor [mm]. */
 static double correction(const struct quasistatic *q, const double *x)
 {
+	/* beyond a free turn about a soft rotation (support/gauge.h): a sheet
+	 * held at one particle turns about it from step to step (0.26 rad in
+	 * the first step of a 15 mm sheet), which is no snap of its shape */
+	const struct dc_setup *su = q->env.su;
+	if (su->gauge.n_soft)
+		return dc_gauge_distance(&su->gauge, su->sheet.n, su->support.fixed, q->x_pred, x);
 	return dc_model_max_distance(q->env.model, x, q->x_pred);
 }
 
@@ -184,6 +191,7 @@ static int bisect_unstable(struct quasistatic *q, double d_lo, double d_hi, doub
 		}
 	}
 	memcpy(q->x_lo, q->env.path->x, n3 * sizeof *q->x_lo);
+	const double d_load = q->env.model->load;   /* the step's, put back after */
 	struct dc_newton_opts o = newton_opts(p);
 	o.reuse = 0;
 	o.max_iter = PROBE_MAX_ITER;
@@ -191,6 +199,7 @@ static int bisect_unstable(struct quasistatic *q, double d_lo, double d_hi, doub
 		const double d_mid = 0.5 * (d_lo + d_hi);
 		memcpy(q->x_probe, q->x_lo, n3 * sizeof *q->x_probe);
 		dc_support_place(&q->env.su->support, d_mid, q->x_probe);
+		q->env.model->load = d_mid;
 		memcpy(q->x_pred, q->x_probe, n3 * sizeof *q->x_pred);
 		struct dc_min_result r;
 		int rc = dc_newton_minimize(q->probe, q->env.model, q->x_probe, &o, &r, err);
@@ -214,6 +223,7 @@ static int bisect_unstable(struct quasistatic *q, double d_lo, double d_hi, doub
 		}
 	}
 	*d_lost = d_hi;
+	q->env.model->load = d_load;
 	return DC_OK;
 }
 
@@ -307,9 +317,10 @@ static int quasistatic_step(struct quasistatic *q, int k, int from_flat, double 
 	dc_model_eval(q->env.model, q->x_try, q->f, &e);
 	st->eps = eps;
 	st->d = d;
-	st->force = dc_support_force(&q->env.su->support, q->f);
+	st->force = dc_support_force(&q->env.su->support, d, q->x_try, q->f);
 	dc_step_energies(st, &e);
 	st->residual = dc_model_residual(q->env.model, q->f);
+	dc_step_gauge(st, q->env.su, q->x_try);
 	st->iterations = r.iterations;
 	st->converged = r.outcome == DC_MIN_CONVERGED;
 	st->stable = r.stable;

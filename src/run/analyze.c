@@ -413,10 +413,11 @@ static int analyse(struct analysis *A, const char *out, char *err)
 			}
 			/* the energies (a dump has none), and the support's force */
 			struct dc_energy e;
+			A->model.load = pattern ? row->d + A->z_ref : row->d;
 			dc_model_eval(&A->model, x, f, &e);
 			dc_step_energies(row, &e);
 			if (pattern)
-				row->force = dc_support_force(&A->su.support, f);
+				row->force = dc_support_force(&A->su.support, row->d + A->z_ref, x, f);
 		}
 		rc = dc_obs_out_step(&A->obs, step, row->eps, row->force, x, err);
 		if (rc == DC_OK)

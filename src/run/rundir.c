@@ -315,7 +315,7 @@ static int first_cone_step(const struct dc_rundir *r)
 static int term_columns(struct dc_rundir *r, const double *x, struct dc_column *cols)
 {
 	const struct dc_term_src src = { dc_experiment_sheet(r->ex), dc_experiment_ring(r->ex),
-	                                 &r->p };
+	                                 &r->p, 0.0 };
 	const int n = src.sheet->n;
 	struct dc_term t[DC_NTERMS];
 	const int nt = dc_terms_bind(&src, t);
@@ -1106,6 +1106,11 @@ static int run_steps(struct dc_rundir *r, char *err)
 			say(r, "hold at eps %.6g for %.6g ms: F %.9g -> %.9g N (change %.3g N), "
 			    "E_kin %.3g mJ", st.eps, st.time - r->rows[kh].time, r->rows[kh].force,
 			    st.force, st.force - r->rows[kh].force, st.E_kin);
+		if (st.gauge_reaction > st.gauge_bound)
+			say(r, "warning: step %d (eps %.6g): the gauge of the support's rigid modes "
+			    "did work: reaction %.3g N > %.3g N, the most a mode without stiffness "
+			    "leaves at the residual %.3g N", st.step, st.eps, st.gauge_reaction,
+			    st.gauge_bound, st.residual);
 		if (!st.converged) {
 			say(r, "warning: step %d (eps %.6g) did not converge: residual %.3g N > "
 			    "ftol %.3g N after %d iterations", st.step, st.eps, st.residual,

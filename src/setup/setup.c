@@ -41,6 +41,13 @@ int dc_setup_build(struct dc_setup *su, const struct dc_params *p, char *err)
 	}
 	for (int i = 0; i < su->sheet.n; i++)
 		dc_setup_place(su, i, 0.0, su->x + 3 * i);
+	/* each mode held at the flat sheet by a spring as stiff as a bond */
+	rc = dc_gauge_build(&su->gauge, &su->sheet, su->support.fixed, su->support.modes,
+	                    su->support.n_modes, su->x, 2.0 * su->sheet.bonds.k, err);
+	if (rc != DC_OK) {
+		dc_setup_free(su);
+		return rc;
+	}
 	return DC_OK;
 }
 

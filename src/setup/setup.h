@@ -1,7 +1,7 @@
 /* The set-up of an experiment, built from resolved parameters without a
  * solver: the sheet, the ring, where the sheet's centre sits in the ring's
  * frame (the offset), its support, and the positions a run starts from
- * (the flat sheet at load 0).  The experiment (dc_experiment_create) is
+ * (the flat sheet at load 0), and the gauge of the support's rigid modes.  The experiment (dc_experiment_create) is
  * built on one; what only needs the geometry (dcone plot, analyze,
  * export-lammps) builds a set-up alone. */
 #ifndef DCONE_SETUP_H
@@ -18,6 +18,7 @@ struct dc_setup {
 	struct dc_ring ring;
 	double off[2];                /* sheet centre in the ring frame [mm] */
 	struct dc_support support;
+	struct dc_gauge gauge;        /* of the support's rigid modes, at x */
 	double *x;                    /* 3n: the flat sheet at load 0, ring frame */
 };
 

@@ -4,14 +4,29 @@
  * rigidly up by the load d.  It reports the reaction on it, dE/dd =
  * -sum of the clamped particles' f_z [N]: what LAMMPS's table reports too
  * (minus fz of the clamp group), in a relaxed state and during damped
- * dynamics. */
+ * dynamics.
+ *
+ * A clamp of one particle (R_c below the lattice spacing: the centre alone)
+ * leaves the sheet free to turn about it: the rotation about z through it
+ * is a rigid mode whose only stiffness is what the ring's offset and the
+ * lattice's discreteness give it (the tilts are held by the ring): a soft
+ * mode, along which Newton's steps turn the sheet exactly (gauge.h). */
 #include "support/support.h"
 
 static int clamp_init(struct dc_support *s, const struct dc_params *p, char *err)
 {
 	(void)p;
 	(void)err;
-	s->fixed = s->sheet->clamped;
+	const struct dc_sheet *sh = s->sheet;
+	s->fixed = sh->clamped;
+	if (sh->n_clamped == 1) {
+		const int c = sh->centre;
+		s->modes[0] = (struct dc_mode){
+			DC_MODE_ROTATE, { 0, 0, 1 },
+			{ sh->x0[3 * c] + s->off[0], sh->x0[3 * c + 1] + s->off[1], 0 },
+			"rotation about z through the clamped particle", 0 };
+		s->n_modes = 1;
+	}
 	return DC_OK;
 }
 
@@ -26,8 +41,11 @@ static void clamp_place(const struct dc_support *s, double d, double *x)
 		}
 }
 
-static double clamp_force(const struct dc_support *s, const double *f)
+static double clamp_force(const struct dc_support *s, double d, const double *x,
+                          const double *f)
 {
+	(void)d;
+	(void)x;
 	double fz = 0.0;
 	for (int i = 0; i < s->sheet->n; i++)
 		if (s->fixed[i])

@@ -8,7 +8,8 @@
 /* Every support, by the name of its ops table dc_support_NAME (src/support/NAME.c);
  * the parameter `support` names it (its names: src/params/params.c). */
 #define DC_SUPPORTS(X) \
-	X(clamp)
+	X(clamp) \
+	X(indent)
 
 #define DECLARE(name) extern const struct dc_support_ops dc_support_##name;
 #define LIST(name) &dc_support_##name,

@@ -15,18 +15,21 @@
 
 #include "dcone/params.h"
 #include "dcone/sheet.h"
+#include "support/gauge.h"
 
 struct dc_support;
 
 struct dc_support_ops {
 	const char *name;
-	/* Sets s->fixed (s->sheet and s->off are set); may set s->data. */
+	/* Sets s->fixed and the rigid modes it leaves (s->modes, s->n_modes:
+	 * gauge.h; s->sheet and s->off are set); may set s->data. */
 	int (*init)(struct dc_support *s, const struct dc_params *p, char *err);
 	void (*release)(struct dc_support *s);           /* NULL: nothing to free */
 	/* Writes the constrained particles of x (3n) at load d [mm]. */
 	void (*place)(const struct dc_support *s, double d, double *x);
-	/* The force the support reports from the forces f = -dE/dx (3n) [N]. */
-	double (*force)(const struct dc_support *s, const double *f);
+	/* The force the support reports [N] at load d [mm] from the positions
+	 * x and the forces f = -dE/dx (3n each). */
+	double (*force)(const struct dc_support *s, double d, const double *x, const double *f);
 	/* The load d [mm] that positions x (3n, of the support's sheet) show. */
 	double (*load)(const struct dc_support *s, const double *x);
 };
@@ -36,6 +39,10 @@ struct dc_support {
 	const struct dc_sheet *sheet;
 	double off[2];                  /* sheet centre in the ring frame [mm] */
 	const unsigned char *fixed;     /* n: 1 for the constrained particles */
+	/* the rigid motions of the sheet that the support and the ring leave
+	 * without stiffness or next to none: the set-up gauges them (gauge.h) */
+	int n_modes;
+	struct dc_mode modes[DC_MAX_MODES];
 	void *data;                     /* the implementation's own */
 };
 
@@ -54,9 +61,10 @@ static inline void dc_support_place(const struct dc_support *s, double d, double
 	s->ops->place(s, d, x);
 }
 
-static inline double dc_support_force(const struct dc_support *s, const double *f)
+static inline double dc_support_force(const struct dc_support *s, double d, const double *x,
+                                      const double *f)
 {
-	return s->ops->force(s, f);
+	return s->ops->force(s, d, x, f);
 }
 
 static inline double dc_support_load(const struct dc_support *s, const double *x)

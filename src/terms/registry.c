@@ -20,9 +20,14 @@ int dc_terms_bind(const struct dc_term_src *src, struct dc_term *t)
 {
 	int nt = 0;
 	for (int k = 0; k < DC_NTERMS; k++) {
-		const void *data = dc_term_registry[k]->bind(src);
-		if (data)
-			t[nt++] = (struct dc_term){ dc_term_registry[k], data, k };
+		const struct dc_term_ops *o = dc_term_registry[k];
+		const void *data = o->bind(src);
+		if (!data)
+			continue;
+		t[nt] = (struct dc_term){ o, data, k, { 0 } };
+		if (o->bind_store)
+			t[nt].data = o->bind_store(src, t[nt].store);
+		nt++;
 	}
 	return nt;
 }

@@ -27,12 +27,18 @@
  * and the parameters it was made from (NULL: a model made of a sheet and a
  * ring alone, as the tests make).  A term that needs parameters of its own
  * reads them here (their keys in the parameter table, dcone/params.h) and
- * is off without them. */
+ * is off without them.  load: the support's load d [mm] where the model is
+ * evaluated (the indenter's travel; the model's, set where the protocol
+ * places the support), for a term whose data holds it (bind_store). */
 struct dc_term_src {
 	const struct dc_sheet *sheet;
 	const struct dc_ring *ring;
 	const struct dc_params *params;
+	double load;
 };
+
+/* The bytes a bound term keeps of its own (bind_store). */
+enum { DC_TERM_STORE = 64 };
 
 /* Contact statistics of a term that has them (has_contact). */
 struct dc_term_contact {
@@ -67,6 +73,11 @@ struct dc_term_ops {
 	 * parameters, which outlive the model), or NULL: the term is not active
 	 * there (the ring's contact without a ring). */
 	const void *(*bind)(const struct dc_term_src *src);
+	/* Optional (NULL: the data is bind's): where bind says the term is on,
+	 * builds its data from src into store (DC_TERM_STORE bytes, the bound
+	 * term's own, aligned for doubles) and returns it: data that holds the
+	 * load (the indenter's travel), bound anew at each evaluation. */
+	const void *(*bind_store)(const struct dc_term_src *src, void *store);
 	/* The number of its items (n: the sheet's particles). */
 	int (*count)(const void *data, int n);
 	/* Energy of the items [lo, hi) and their forces added into f; c (if
@@ -111,6 +122,7 @@ struct dc_term {
 	const struct dc_term_ops *ops;
 	const void *data;
 	int slot;              /* its index in DC_TERMS (dc_energy.term[slot]) */
+	double store[DC_TERM_STORE / sizeof(double)];  /* bind_store's data */
 };
 
 /* Each term's table, defined in its own file. */

@@ -23,7 +23,7 @@
 #include "tmpdir.h"
 
 static const char HEADER[] =
-	"step,eps,d,force,E_stretch,E_bend,E_contact,n_contact,max_penetration,"
+	"step,eps,d,force,E_stretch,E_bend,E_contact,E_indenter,n_contact,max_penetration,"
 	"residual,iterations,converged,stable,n_shifted,eps_unstable,E_kin,time,seconds";
 
 /* ---- scratch directory -------------------------------------------------- */
@@ -301,7 +301,7 @@ static void expect_error(void **state, const char *text, const char *want1,
 static void test_broken_files(void **state)
 {
 	char good[2048];
-	const char *row = "3,0.5,1.5,2,3,4,5,6,0.25,1e-9,7,1,1,0,nan,0,0,0.125";
+	const char *row = "3,0.5,1.5,2,3,4,5,0,6,0.25,1e-9,7,1,1,0,nan,0,0,0.125";
 	snprintf(good, sizeof good, "%s\n%s\n", HEADER, row);
 	{ /* the good one is good */
 		char pb[512];
@@ -328,17 +328,17 @@ static void test_broken_files(void **state)
 	expect_error(state, t, "line 1", "'eps' appears twice");
 	snprintf(t, sizeof t, "%s,\n", HEADER);
 	expect_error(state, t, "line 1", "no name");
-	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,6,0.25,1e-9,7,1,1,0");
-	expect_error(state, t, "line 3 has 14 fields", "18 columns");
-	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,abc,3,4,5,6,0.25,1e-9,7,1,1,0,nan,0,0,1");
+	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,0,6,0.25,1e-9,7,1,1,0");
+	expect_error(state, t, "line 3 has 15 fields", "19 columns");
+	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,abc,3,4,5,0,6,0.25,1e-9,7,1,1,0,nan,0,0,1");
 	expect_error(state, t, "line 3, column 'force'", "'abc' is not a number");
-	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,6.5,0.25,1e-9,7,1,1,0,nan,0,0,1");
+	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,0,6.5,0.25,1e-9,7,1,1,0,nan,0,0,1");
 	expect_error(state, t, "line 3, column 'n_contact'", "not an integer");
-	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,6,0.25,,7,1,1,0,nan,0,0,1");
+	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2,3,4,5,0,6,0.25,,7,1,1,0,nan,0,0,1");
 	expect_error(state, t, "line 3, column 'residual'", "not a number");
 	snprintf(t, sizeof t, "%s\n%s\n", good, row);
 	expect_error(state, t, "line 3 is empty", NULL);
-	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2 x,3,4,5,6,0.25,1,7,1,1,0,nan,0,0,1");
+	snprintf(t, sizeof t, "%s%s\n", good, "4,0.5,1.5,2 x,3,4,5,0,6,0.25,1,7,1,1,0,nan,0,0,1");
 	expect_error(state, t, "line 3, column 'force'", "not a number");
 
 	/* missing file */
@@ -379,7 +379,7 @@ static void test_columns_any_order_crlf(void **state)
 
 /* ---- bounds --------------------------------------------------------------- */
 
-static const char ROW[] = "4,0.5,1.5,2,3,4,5,6,0.25,1e-9,7,1,1,0,nan,0,0,1";
+static const char ROW[] = "4,0.5,1.5,2,3,4,5,0,6,0.25,1e-9,7,1,1,0,nan,0,0,1";
 
 /* steps.csv: at most max_rows rows (a run's steps + 1), lines within
  * their column count's width, a regular file. */
@@ -400,7 +400,7 @@ static void test_steps_bounds(void **state)
 	assert_non_null(strstr(err, "line 4: more than 2 rows, the steps 0 to 1 of the run"));
 	assert_null(rows);
 
-	/* 10 MB lines: the header, a data line (18 columns of 32 bytes) */
+	/* 10 MB lines: the header, a data line (19 columns of 32 bytes) */
 	const size_t big = 10u << 20;
 	char *L = malloc(big + 8192);
 	assert_non_null(L);
@@ -412,11 +412,11 @@ static void test_steps_bounds(void **state)
 	assert_non_null(strstr(err, "line 1 is longer than 65536 bytes"));
 	size_t o = (size_t)snprintf(L, 8192, "%s\n%s\n4", HEADER, ROW);
 	memset(L + o, '0', big);
-	snprintf(L + o + big, 64, ",0.5,1.5,2,3,4,5,6,0.25,1e-9,7,1,1,0,nan,0,0,1\n");
+	snprintf(L + o + big, 64, ",0.5,1.5,2,3,4,5,0,6,0.25,1e-9,7,1,1,0,nan,0,0,1\n");
 	tu_file_write_text(p, L);
 	assert_int_equal(dc_steps_csv_read(p, -1, &rows, &n, NULL, err), DC_EIO);
 	print_message("  %s\n", err);
-	assert_non_null(strstr(err, "line 3 is longer than 576 bytes"));
+	assert_non_null(strstr(err, "line 3 is longer than 608 bytes"));
 	free(L);
 
 	/* /dev/zero through a symlink */

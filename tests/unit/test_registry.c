@@ -97,7 +97,7 @@ static void test_clamp(void **state)
 			F -= f[3 * i + 2];
 	}
 	assert_true(fabs(dc_support_load(c, x) - d) <= 1e-12 * d);
-	assert_true(fabs(dc_support_force(c, f) - F) <= 1e-12 * (fabs(F) + 1e-3));
+	assert_true(fabs(dc_support_force(c, d, x, f) - F) <= 1e-12 * (fabs(F) + 1e-3));
 	free(x);
 	free(f);
 	dc_setup_free(&su);

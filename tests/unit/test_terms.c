@@ -100,7 +100,12 @@ static int setup(void **state)
 		}
 	fx.ring.z_t = zs / m + 0.5 * fx.ring.reach;
 	term_params(&fx.p);
-	const struct dc_term_src src = { &fx.s, &fx.ring, &fx.p };
+	/* an indenter (support = indent) of radius 3 q0 at a travel of q0:
+	 * it holds the free particles of the second and third shells about
+	 * the clamped centre (at the radius 1 above it would reach the clamped
+	 * ones alone) */
+	fx.p.indenter_radius = 3.0 * Q0;
+	const struct dc_term_src src = { &fx.s, &fx.ring, &fx.p, Q0 };
 	fx.nt = dc_terms_bind(&src, fx.t);
 	return 0;
 }
@@ -151,7 +156,7 @@ static void test_registry(void **state)
 	for (int k = 0; k < fx.nt; k++)
 		assert_int_equal(fx.t[k].slot, k);
 	/* without a ring: the ring's contact is not bound */
-	const struct dc_term_src bare = { &fx.s, NULL, &fx.p };
+	const struct dc_term_src bare = { &fx.s, NULL, &fx.p, Q0 };
 	struct dc_term t[DC_NTERMS];
 	const int nb = dc_terms_bind(&bare, t);
 	assert_int_equal(nb, DC_NTERMS - 1);
