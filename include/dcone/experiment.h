@@ -46,8 +46,8 @@ struct dc_step {
 #undef DC_STEP_ENERGY_
 		};
 	};
-	int n_contact;
-	double max_penetration;  /* [mm] */
+	int n_contact;           /* particles touching the ring */
+	double max_penetration;  /* into the ring [mm] */
 	double residual;       /* largest free-particle force [N] */
 	int iterations;
 	int converged;         /* 1 if the minimizer met ftol */
@@ -67,6 +67,10 @@ struct dc_step {
 	                          the branch from the tracked predictor and was
 	                          done again from the plain secant (iterations
 	                          and times include both) */
+	/* the indenter's contact (support = indent; else 0): particles
+	 * touching it, their largest penetration [mm] */
+	int n_indenter;
+	double indenter_penetration;
 	/* the gauge of the support's rigid modes (none: both 0): its largest
 	 * reaction [N], and the largest it may be where every mode has no
 	 * stiffness at all, at this residual (above it: the gauge did work) */

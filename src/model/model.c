@@ -30,12 +30,15 @@ static int bound_terms(const struct dc_model *m, struct dc_term *t)
 	return dc_terms_bind(&src, t);
 }
 
-/* Adds a term's contact statistics c into e. */
-static void add_contact(struct dc_energy *e, const struct dc_term_contact *c)
+/* Adds the contact statistics c of the term in slot into e. */
+static void add_contact(struct dc_energy *e, int slot, const struct dc_term_contact *c)
 {
 	e->n_contact += c->n_contact;
 	if (c->max_pen > e->max_pen)
 		e->max_pen = c->max_pen;
+	e->touch[slot].n_contact += c->n_contact;
+	if (c->max_pen > e->touch[slot].max_pen)
+		e->touch[slot].max_pen = c->max_pen;
 }
 
 int dc_model_threads_init(struct dc_model *m, char *err)
@@ -130,7 +133,7 @@ static void eval_threaded(const struct dc_model *m, const struct dc_term *t, int
 		for (int k = 0; k < nt_terms; k++) {
 			e->term[t[k].slot] += part[id][k];
 			if (t[k].ops->has_contact)
-				add_contact(e, &cpart[id][k]);
+				add_contact(e, t[k].slot, &cpart[id][k]);
 		}
 #else
 	(void)m;
@@ -164,7 +167,7 @@ int dc_model_eval(const struct dc_model *m, const double *x, double *f,
 			                                         x, f, &c)
 			                       : t[k].ops->energy(t[k].data, n, x, &c);
 			if (t[k].ops->has_contact)
-				add_contact(e, &c);
+				add_contact(e, t[k].slot, &c);
 		}
 	}
 	if (m->f_ext) {

@@ -10,6 +10,7 @@
 #define DCONE_MODEL_H
 
 #include "terms/forces.h"
+#include "terms/term.h"
 #include "linalg/hessian.h"
 #include "dcone/sheet.h"
 #include "dcone/terms.h"
@@ -28,9 +29,11 @@ struct dc_energy {
 	double external;  /* -f_ext . x [mJ] */
 	double gauge;     /* E_gauge [mJ] (support/gauge.h) */
 	double total;
-	/* from the term that has contact statistics (the ring's contact): */
+	/* from the terms that have contact statistics, all together: */
 	int n_contact;    /* particles in contact */
 	double max_pen;   /* largest penetration [mm] */
+	/* and each one's, by DC_TERMS slot (zero for the others) */
+	struct dc_term_contact touch[DC_NTERMS];
 };
 
 struct dc_params;

@@ -89,8 +89,10 @@ void dc_experiment_destroy(struct dc_experiment *ex)
 void dc_step_energies(struct dc_step *st, const struct dc_energy *e)
 {
 	memcpy(st->E, e->term, sizeof st->E);
-	st->n_contact = e->n_contact;
-	st->max_penetration = e->max_pen;
+	st->n_contact = e->touch[DC_TERM_contact].n_contact;
+	st->max_penetration = e->touch[DC_TERM_contact].max_pen;
+	st->n_indenter = e->touch[DC_TERM_indenter].n_contact;
+	st->indenter_penetration = e->touch[DC_TERM_indenter].max_pen;
 }
 
 double dc_experiment_load(const struct dc_experiment *ex)

@@ -100,8 +100,23 @@ static int predict(struct quasistatic *q, int from_flat, double d, int track)
 		/* the secant through the last two equilibria; none where they were
 		 * at one load (dc_experiment_step_to may repeat one) */
 		double s = pa->d != pa->d_prev ? (d - pa->d) / (pa->d - pa->d_prev) : 0.0;
-		for (int i = 0; i < 3 * n; i++)
-			q->x_try[i] = pa->x[i] + s * (pa->x[i] - pa->x_prev[i]);
+		const struct dc_gauge *g = &su->gauge;
+		if (g->n_soft) {
+			/* x_prev first turned onto x about the soft rotations: a
+			 * straight secant through a turn would stretch the sheet by
+			 * theta^2 / 2 (support/gauge.h) */
+			double th[DC_MAX_MODES];
+			dc_gauge_fit(g, n, su->support.fixed, pa->x_prev, pa->x, th);
+			for (int i = 0; i < n; i++) {
+				double xp[3];
+				dc_gauge_turned(g, th, pa->x_prev + 3 * i, xp);
+				for (int a = 0; a < 3; a++)
+					q->x_try[3 * i + a] = pa->x[3 * i + a] + s * (pa->x[3 * i + a] - xp[a]);
+			}
+		} else {
+			for (int i = 0; i < 3 * n; i++)
+				q->x_try[i] = pa->x[i] + s * (pa->x[i] - pa->x_prev[i]);
+		}
 		if (track)
 			moved = dc_model_follow(q->env.model, pa->x, q->x_try);
 	}

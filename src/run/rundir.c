@@ -450,6 +450,13 @@ static void log_step(struct dc_rundir *r, const struct dc_step *st)
 	              st->n_contact, st->residual, st->iterations,
 	              st->converged ? "converged" : "NOT-CONVERGED", st->stable, st->n_shifted,
 	              st->seconds);
+	if (r->p.support == DC_SUPPORT_INDENT)
+		dc_log_printf(r->log, "step %d: indenter: %d particles in contact, largest "
+		              "penetration %.3g mm", st->step, st->n_indenter,
+		              st->indenter_penetration);
+	if (st->gauge_bound > 0.0)
+		dc_log_printf(r->log, "step %d: gauge: reaction %.3g N, at most %.3g N without "
+		              "work", st->step, st->gauge_reaction, st->gauge_bound);
 	if (r->p.protocol == DC_PROTOCOL_DAMPED)
 		dc_log_printf(r->log, "step %d: t %.9g ms E_kin %.6g mJ", st->step, st->time,
 		              st->E_kin);

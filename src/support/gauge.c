@@ -167,10 +167,11 @@ static void turn(const double ax[3], double theta, const double r[3], double out
 		out[k] = c * r[k] + s * x[k] + (1.0 - c) * ar * ax[k];
 }
 
-double dc_gauge_distance(const struct dc_gauge *g, int n, const unsigned char *fixed,
-                         const double *a, const double *b)
+void dc_gauge_fit(const struct dc_gauge *g, int n, const unsigned char *fixed, const double *a,
+                  const double *b, double th[DC_MAX_MODES])
 {
-	double th[DC_MAX_MODES] = { 0 };
+	for (int m = 0; m < DC_MAX_MODES; m++)
+		th[m] = 0.0;
 	for (int m = 0; m < g->n_soft; m++) {
 		const struct dc_mode *md = &g->soft[m];
 		if (md->kind != DC_MODE_ROTATE)
@@ -194,22 +195,37 @@ double dc_gauge_distance(const struct dc_gauge *g, int n, const unsigned char *f
 		}
 		th[m] = atan2(sn, cs);
 	}
+}
+
+void dc_gauge_turned(const struct dc_gauge *g, const double th[DC_MAX_MODES], const double *ai,
+                     double out[3])
+{
+	for (int k = 0; k < 3; k++)
+		out[k] = ai[k];
+	for (int m = 0; m < g->n_soft; m++) {
+		const struct dc_mode *md = &g->soft[m];
+		if (md->kind != DC_MODE_ROTATE)
+			continue;
+		const double r[3] = { out[0] - md->point[0], out[1] - md->point[1],
+		                      out[2] - md->point[2] };
+		double o[3];
+		turn(md->axis, th[m], r, o);
+		for (int k = 0; k < 3; k++)
+			out[k] = o[k] + md->point[k];
+	}
+}
+
+double dc_gauge_distance(const struct dc_gauge *g, int n, const unsigned char *fixed,
+                         const double *a, const double *b)
+{
+	double th[DC_MAX_MODES];
+	dc_gauge_fit(g, n, fixed, a, b, th);
 	double c2 = 0.0;
 	for (int i = 0; i < n; i++) {
 		if (fixed[i])
 			continue;
-		double p[3] = { a[3 * i], a[3 * i + 1], a[3 * i + 2] };
-		for (int m = 0; m < g->n_soft; m++) {
-			const struct dc_mode *md = &g->soft[m];
-			if (md->kind != DC_MODE_ROTATE)
-				continue;
-			const double r[3] = { p[0] - md->point[0], p[1] - md->point[1],
-			                      p[2] - md->point[2] };
-			double o[3];
-			turn(md->axis, th[m], r, o);
-			for (int k = 0; k < 3; k++)
-				p[k] = o[k] + md->point[k];
-		}
+		double p[3];
+		dc_gauge_turned(g, th, a + 3 * i, p);
 		double s = 0.0;
 		for (int k = 0; k < 3; k++)
 			s += (p[k] - b[3 * i + k]) * (p[k] - b[3 * i + k]);

@@ -93,6 +93,14 @@ int dc_gauge_build(struct dc_gauge *g, const struct dc_sheet *s, const unsigned 
 void dc_gauge_turn(const struct dc_gauge *g, int nfree, const int *part, const double *x,
                    const double *p, double alpha, double *xt);
 
+/* The angles th[m] [rad] about each soft rotation m that turn a (3n) to
+ * fit b best (least squares over the free particles; 0 for the other
+ * modes), and a's particle i (3) turned by them into out (3). */
+void dc_gauge_fit(const struct dc_gauge *g, int n, const unsigned char *fixed, const double *a,
+                  const double *b, double th[DC_MAX_MODES]);
+void dc_gauge_turned(const struct dc_gauge *g, const double th[DC_MAX_MODES], const double *ai,
+                     double out[3]);
+
 /* The largest distance [mm] between the free particles of a and b (3n
  * each) once a is turned about each soft rotation by the angle that fits
  * it best to b (least squares): how far b lies from a beyond a free turn
