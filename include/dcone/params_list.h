@@ -32,7 +32,7 @@ X(ENUM, support, "-", "clamp", NAME, support_names,
   "indenter pushes the free sheet's centre by d; R_c = 0)")
 X(DOUBLE, indenter_radius, "mm", "0", SCALE0, NULL,
   "support = indent: the indenter's sphere radius (0: a point force on the centre particle)")
-X(DOUBLE, indenter_k, "N/mm^2", "auto", SCALE0, NULL,
+X(DOUBLE, indenter_k, "N/mm^2", "auto", SCALE, NULL,
   "support = indent: the indenter's stiffness K, E = (K/3) delta^3 (LAMMPS fix indent)")
 X(DOUBLE, h, "mm", "0.075", SCALE, NULL,
   "sheet thickness")

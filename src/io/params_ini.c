@@ -9,6 +9,7 @@
 #include "io/atomic.h"
 #include "dcone/params.h"
 #include "io/ini.h"
+#include "params/derive.h"
 
 /* What dc_params_load_ini's handler works on: copies, so that p and prov
  * are untouched on error. */
@@ -94,7 +95,11 @@ int dc_params_write_ini(const char *path, const struct dc_params *p,
 			dc_params_source(prov, i, src, sizeof src);
 			if (dc_params_unresolved(p, i)) {
 				size_t n = strlen(src);
-				snprintf(src + n, sizeof src - n, "; derived for protocol = damped alone");
+				const struct dc_derivation *d = dc_derivation_of(i);
+				if (d->stage == DC_DERIVE_DAMPED)
+					snprintf(src + n, sizeof src - n, "; derived for protocol = damped alone");
+				else  /* one whose derivation does not apply here */
+					snprintf(src + n, sizeof src - n, "; not derived here: %s", d->text);
 			}
 		}
 		for (char *c = src; *c; c++)  /* a path could hold a newline */

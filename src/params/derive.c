@@ -115,7 +115,7 @@ static const struct dc_derivation derivations[] = {
 	{ DC_ROW_contact_ramp, "1e-5 h damped, 0 (none) quasistatic", READS(DC_ROW_h),
 	  DC_DERIVE_LAST, contact_ramp_auto, damped_hooke },
 	{ DC_ROW_max_step, "q0", READS(DC_ROW_q0), DC_DERIVE_LAST, max_step_auto, NULL },
-	{ DC_ROW_indenter_k, "100 E for support = indent, 0 (none) otherwise",
+	{ DC_ROW_indenter_k, "100 E for support = indent (none otherwise)",
 	  READS(DC_ROW_E, DC_ROW_support), DC_DERIVE_LAST, indenter_k_auto, indenting },
 	{ DC_ROW_md_mass, "rho h (sqrt3/2) q0^2, rho = 1.39e-3 g/mm^3 (PET)",
 	  READS(DC_ROW_h, DC_ROW_q0), DC_DERIVE_DAMPED, md_mass_auto, NULL },

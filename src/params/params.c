@@ -771,7 +771,11 @@ int dc_params_fingerprint(const struct dc_params *p, char *buf, size_t len)
 			snprintf(val, sizeof val, "%.17g", get_num(p, &table[i]));
 		else
 			dc_params_format_value(p, i, val, sizeof val);
-		if (late_key(table[i].key) && strcmp(val, table[i].default_text) == 0)
+		/* a late key at its default, as shown (an auto key its
+		 * derivation does not apply to shows "auto") */
+		char shown[64];
+		dc_params_format_value(p, i, shown, sizeof shown);
+		if (late_key(table[i].key) && strcmp(shown, table[i].default_text) == 0)
 			continue;
 		int w = snprintf(buf + used, len - used, "%s=%s\n", table[i].key, val);
 		if (w < 0 || (size_t)w >= len - used)

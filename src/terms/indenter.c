@@ -7,7 +7,7 @@
  *   point:   E = (K/3) (d - z_c)^3 where z_c < d
  * K = indenter_k [N/mm^2], R = indenter_radius [mm].  On where the
  * parameters give it a stiffness (indenter_k > 0: for support = indent its
- * auto value, 0 otherwise); its items are the particles (the sphere) or
+ * auto value; for another support it stays unresolved, 0); its items are the particles (the sphere) or
  * the centre particle alone (the point). */
 #include <math.h>
 
