@@ -100,23 +100,8 @@ static int predict(struct quasistatic *q, int from_flat, double d, int track)
 		/* the secant through the last two equilibria; none where they were
 		 * at one load (dc_experiment_step_to may repeat one) */
 		double s = pa->d != pa->d_prev ? (d - pa->d) / (pa->d - pa->d_prev) : 0.0;
-		const struct dc_gauge *g = &su->gauge;
-		if (g->n_soft) {
-			/* x_prev first turned onto x about the soft rotations: a
-			 * straight secant through a turn would stretch the sheet by
-			 * theta^2 / 2 (support/gauge.h) */
-			double th[DC_MAX_MODES];
-			dc_gauge_fit(g, n, su->support.fixed, pa->x_prev, pa->x, th);
-			for (int i = 0; i < n; i++) {
-				double xp[3];
-				dc_gauge_turned(g, th, pa->x_prev + 3 * i, xp);
-				for (int a = 0; a < 3; a++)
-					q->x_try[3 * i + a] = pa->x[3 * i + a] + s * (pa->x[3 * i + a] - xp[a]);
-			}
-		} else {
-			for (int i = 0; i < 3 * n; i++)
-				q->x_try[i] = pa->x[i] + s * (pa->x[i] - pa->x_prev[i]);
-		}
+		for (int i = 0; i < 3 * n; i++)
+			q->x_try[i] = pa->x[i] + s * (pa->x[i] - pa->x_prev[i]);
 		if (track)
 			moved = dc_model_follow(q->env.model, pa->x, q->x_try);
 	}
@@ -129,12 +114,6 @@ static int predict(struct quasistatic *q, int from_flat, double d, int track)
 /* Largest distance of a free particle of x from the predictor [mm]. */
 static double correction(const struct quasistatic *q, const double *x)
 {
-	/* beyond a free turn about a soft rotation (support/gauge.h): a sheet
-	 * held at one particle turns about it from step to step (0.26 rad in
-	 * the first step of a 15 mm sheet), which is no snap of its shape */
-	const struct dc_setup *su = q->env.su;
-	if (su->gauge.n_soft)
-		return dc_gauge_distance(&su->gauge, su->sheet.n, su->support.fixed, q->x_pred, x);
 	return dc_model_max_distance(q->env.model, x, q->x_pred);
 }
 
