@@ -12,7 +12,8 @@
 	X(stretch, "stretching energy") \
 	X(bend, "bending energy") \
 	X(contact, "ring contact energy") \
-	X(self, "self-contact energy")
+	X(self, "self-contact energy") \
+	X(indenter, "indenter contact energy")
 
 enum {
 #define DC_TERM_SLOT_(name, title) DC_TERM_##name,

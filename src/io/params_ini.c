@@ -9,6 +9,7 @@
 #include "io/atomic.h"
 #include "dcone/params.h"
 #include "io/ini.h"
+#include "params/derive.h"
 
 /* What dc_params_load_ini's handler works on: copies, so that p and prov
  * are untouched on error. */

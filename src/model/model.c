@@ -10,6 +10,7 @@
 #include "core/parallel.h"
 #include "model/model.h"
 #include "dcone/dcone.h"
+#include "support/gauge.h"
 #include "terms/term.h"
 
 #ifdef _OPENMP
@@ -24,13 +25,13 @@ int dc_model_threads(const struct dc_model *m)
 /* The model's terms: the registered ones bound to its sheet and ring. */
 static int bound_terms(const struct dc_model *m, struct dc_term *t)
 {
-	const struct dc_term_src src = { m->sheet, m->ring, m->params, m->state };
+	const struct dc_term_src src = { m->sheet, m->ring, m->params, m->state, m->load };
 	return dc_terms_bind(&src, t);
 }
 
 int dc_model_terms_init(struct dc_model *m, char *err)
 {
-	const struct dc_term_src src = { m->sheet, m->ring, m->params, NULL };
+	const struct dc_term_src src = { m->sheet, m->ring, m->params, NULL, m->load };
 	return dc_terms_create(&src, m->state, err);
 }
 
@@ -88,12 +89,15 @@ int dc_model_pattern_pairs(const struct dc_model *m, const double *x, int force,
 	return total;
 }
 
-/* Adds a term's contact statistics c into e. */
-static void add_contact(struct dc_energy *e, const struct dc_term_contact *c)
+/* Adds the contact statistics c of the term in slot into e. */
+static void add_contact(struct dc_energy *e, int slot, const struct dc_term_contact *c)
 {
 	e->n_contact += c->n_contact;
 	if (c->max_pen > e->max_pen)
 		e->max_pen = c->max_pen;
+	e->touch[slot].n_contact += c->n_contact;
+	if (c->max_pen > e->touch[slot].max_pen)
+		e->touch[slot].max_pen = c->max_pen;
 }
 
 int dc_model_threads_init(struct dc_model *m, char *err)
@@ -188,7 +192,7 @@ static void eval_threaded(const struct dc_model *m, const struct dc_term *t, int
 		for (int k = 0; k < nt_terms; k++) {
 			e->term[t[k].slot] += part[id][k];
 			if (t[k].ops->has_contact)
-				add_contact(e, &cpart[id][k]);
+				add_contact(e, t[k].slot, &cpart[id][k]);
 		}
 #else
 	(void)m;
@@ -223,7 +227,7 @@ int dc_model_eval(const struct dc_model *m, const double *x, double *f,
 			                                         x, f, &c)
 			                       : t[k].ops->energy(t[k].data, n, x, &c);
 			if (t[k].ops->has_contact)
-				add_contact(e, &c);
+				add_contact(e, t[k].slot, &c);
 		}
 	}
 	if (m->f_ext) {
@@ -239,6 +243,10 @@ int dc_model_eval(const struct dc_model *m, const double *x, double *f,
 	for (int k = 1; k < DC_NTERMS; k++)
 		E += e->term[k];
 	e->total = E + e->external;
+	if (m->gauge && m->gauge->n) {
+		e->gauge = dc_gauge_eval(m->gauge, x, f);
+		e->total += e->gauge;
+	}
 	return isfinite(e->total) ? DC_OK : DC_ENAN;
 }
 
@@ -251,6 +259,14 @@ int dc_model_hessian(const struct dc_model *m, const double *x, struct dc_hess *
 	dc_hess_zero(H);
 	for (int k = 0; k < nt; k++)
 		t[k].ops->hessian(t[k].data, m->sheet->n, x, H, T);
+	const struct dc_gauge *g = m->gauge;
+	for (int c = 0; g && c < g->n; c++) {
+		double B[9];
+		for (int a = 0; a < 3; a++)
+			for (int b = 0; b < 3; b++)
+				B[3 * a + b] = g->k * g->dir[c][a] * g->dir[c][b];
+		dc_hess_add_diag(H, g->part[c], B);
+	}
 	return DC_OK;
 }
 
@@ -259,6 +275,8 @@ void dc_model_trial(const struct dc_model *m, const struct dc_hess *H, const dou
 {
 	struct dc_term t[DC_NTERMS];
 	const int nt = bound_terms(m, t);
+	if (m->gauge && m->gauge->n_soft)
+		dc_gauge_turn(m->gauge, H->nfree, H->part, x, p, alpha, xt);
 	for (int k = 0; k < nt; k++)
 		if (t[k].ops->trial)
 			t[k].ops->trial(t[k].data, H->nfree, H->part, x, p, alpha, ftol, xt);

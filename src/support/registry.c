@@ -9,7 +9,8 @@
  * the parameter `support` names it (its names: src/params/params.c). */
 #define DC_SUPPORTS(X) \
 	X(clamp) \
-	X(pin)
+	X(pin) \
+	X(indent)
 
 #define DECLARE(name) extern const struct dc_support_ops dc_support_##name;
 #define LIST(name) &dc_support_##name,

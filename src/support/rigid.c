@@ -14,8 +14,11 @@ void dc_support_rigid_place(const struct dc_support *s, double d, double *x)
 		}
 }
 
-double dc_support_rigid_force(const struct dc_support *s, const double *f)
+double dc_support_rigid_force(const struct dc_support *s, double d, const double *x,
+                              const double *f)
 {
+	(void)d;
+	(void)x;
 	double fz = 0.0;
 	for (int i = 0; i < s->sheet->n; i++)
 		if (s->fixed[i])

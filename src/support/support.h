@@ -21,6 +21,7 @@
 
 #include "dcone/params.h"
 #include "dcone/sheet.h"
+#include "support/gauge.h"
 
 struct dc_support;
 
@@ -36,13 +37,15 @@ struct dc_support_ops {
 	const char *held;     /* what the outputs call the fixed particles: "clamped" */
 	const char *how;      /* the sheet "clamped at its centre": how it is held */
 	enum dc_support_shape shape;
-	/* Sets s->fixed (s->sheet and s->off are set); may set s->data. */
+	/* Sets s->fixed and the rigid modes it leaves (s->modes, s->n_modes:
+	 * gauge.h; s->sheet and s->off are set); may set s->data. */
 	int (*init)(struct dc_support *s, const struct dc_params *p, char *err);
 	void (*release)(struct dc_support *s);           /* NULL: nothing to free */
 	/* Writes the constrained particles of x (3n) at load d [mm]. */
 	void (*place)(const struct dc_support *s, double d, double *x);
-	/* The force the support reports from the forces f = -dE/dx (3n) [N]. */
-	double (*force)(const struct dc_support *s, const double *f);
+	/* The force the support reports [N] at load d [mm] from the positions
+	 * x and the forces f = -dE/dx (3n each). */
+	double (*force)(const struct dc_support *s, double d, const double *x, const double *f);
 	/* The load d [mm] that positions x (3n, of the support's sheet) show. */
 	double (*load)(const struct dc_support *s, const double *x);
 };
@@ -53,6 +56,10 @@ struct dc_support {
 	double off[2];                  /* sheet centre in the ring frame [mm] */
 	const unsigned char *fixed;     /* n: 1 for the constrained particles */
 	int n_fixed;                    /* how many (dc_support_init counts them) */
+	/* the rigid motions of the sheet that the support and the ring leave
+	 * without stiffness or next to none: the set-up gauges them (gauge.h) */
+	int n_modes;
+	struct dc_mode modes[DC_MAX_MODES];
 	void *data;                     /* the implementation's own */
 };
 
@@ -71,7 +78,8 @@ void dc_support_free(struct dc_support *s);
  * (plus the offset) and at z = d; the reaction dE/dd = -sum of their f_z
  * [N]; the load: their mean height [mm] (0 with none). */
 void dc_support_rigid_place(const struct dc_support *s, double d, double *x);
-double dc_support_rigid_force(const struct dc_support *s, const double *f);
+double dc_support_rigid_force(const struct dc_support *s, double d, const double *x,
+                              const double *f);
 double dc_support_rigid_load(const struct dc_support *s, const double *x);
 
 static inline void dc_support_place(const struct dc_support *s, double d, double *x)
@@ -79,9 +87,10 @@ static inline void dc_support_place(const struct dc_support *s, double d, double
 	s->ops->place(s, d, x);
 }
 
-static inline double dc_support_force(const struct dc_support *s, const double *f)
+static inline double dc_support_force(const struct dc_support *s, double d, const double *x,
+                                      const double *f)
 {
-	return s->ops->force(s, f);
+	return s->ops->force(s, d, x, f);
 }
 
 static inline double dc_support_load(const struct dc_support *s, const double *x)

@@ -24,10 +24,10 @@
 
 /* the header this build writes */
 static const char HEADER_NOW[] =
-	"step,eps,d,force,E_stretch,E_bend,E_contact,E_self,n_contact,max_penetration,"
-	"residual,iterations,converged,stable,n_shifted,eps_unstable,E_kin,time,self_close,"
-	"self_cross,seconds";
-/* the header before E_self, self_close and self_cross (optional columns:
+	"step,eps,d,force,E_stretch,E_bend,E_contact,E_self,E_indenter,n_contact,"
+	"max_penetration,residual,iterations,converged,stable,n_shifted,eps_unstable,E_kin,time,"
+	"self_close,self_cross,seconds";
+/* the header before E_self, E_indenter, self_close and self_cross (optional columns:
  * such a file still reads) */
 static const char HEADER[] =
 	"step,eps,d,force,E_stretch,E_bend,E_contact,n_contact,max_penetration,"

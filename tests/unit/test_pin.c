@@ -152,7 +152,7 @@ static void test_place_force_load(void **state)
 			F -= f[3 * i + 2];
 	}
 	assert_true(fabs(dc_support_load(c, x) - d) <= 1e-12 * d);
-	assert_true(fabs(dc_support_force(c, f) - F) <= 1e-12 * (fabs(F) + 1e-3));
+	assert_true(fabs(dc_support_force(c, d, x, f) - F) <= 1e-12 * (fabs(F) + 1e-3));
 
 	/* the model's forces: the support's force is dE/dd.  Central
 	 * difference at delta = 1e-6 mm: truncation ~ (delta / l)^2 of F, l
@@ -164,7 +164,7 @@ static void test_place_force_load(void **state)
 	                      .nthreads = 1 };
 	struct dc_energy e;
 	assert_int_equal(dc_model_eval(&m, x, f, &e), DC_OK);
-	const double Fm = dc_support_force(c, f);
+	const double Fm = dc_support_force(c, d, x, f);
 	double Fz = 0;
 	for (int i = 0; i < s->n; i++)
 		if (c->fixed[i])

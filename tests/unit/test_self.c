@@ -57,10 +57,10 @@ static void bind_self(struct bound *b, const struct dc_sheet *s, double r, const
 	b->p.self_radius = r;
 	b->p.contact_k = k;
 	b->p.contact_ramp = ramp;
-	const struct dc_term_src made = { s, NULL, &b->p, NULL };
+	const struct dc_term_src made = { s, NULL, &b->p, NULL, 0.0 };
 	assert_int_equal(dc_terms_create(&made, b->state, err), DC_OK);
 	dc_terms_prepare(b->state, s->n, x, 1);
-	const struct dc_term_src src = { s, NULL, &b->p, b->state };
+	const struct dc_term_src src = { s, NULL, &b->p, b->state, 0.0 };
 	struct dc_term t[DC_NTERMS];
 	const int nt = dc_terms_bind(&src, t);
 	int found = 0;

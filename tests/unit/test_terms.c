@@ -114,12 +114,17 @@ static int setup(void **state)
 	fx.ring.z_t = zs / m + 0.5 * fx.ring.reach;
 	tu_fold(fx.x, fx.s.n, FOLD_X, FOLD_A, 0.0);
 	term_params(&fx.p);
+	/* an indenter (support = indent) of radius 3 q0 at a travel of q0:
+	 * it holds the free particles of the second and third shells about
+	 * the clamped centre (at the radius 1 above it would reach the clamped
+	 * ones alone) */
+	fx.p.indenter_radius = 3.0 * Q0;
 	char err[DC_ERRLEN];
-	const struct dc_term_src made = { &fx.s, &fx.ring, &fx.p, NULL };
+	const struct dc_term_src made = { &fx.s, &fx.ring, &fx.p, NULL, Q0 };
 	if (dc_terms_create(&made, fx.state, err) != DC_OK)
 		fail_msg("%s", err);
 	dc_terms_prepare(fx.state, fx.s.n, fx.x, 1);
-	const struct dc_term_src src = { &fx.s, &fx.ring, &fx.p, fx.state };
+	const struct dc_term_src src = { &fx.s, &fx.ring, &fx.p, fx.state, Q0 };
 	fx.nt = dc_terms_bind(&src, fx.t);
 	return 0;
 }
@@ -171,7 +176,7 @@ static void test_registry(void **state)
 	for (int k = 0; k < fx.nt; k++)
 		assert_int_equal(fx.t[k].slot, k);
 	/* without a ring: the ring's contact is not bound */
-	const struct dc_term_src bare = { &fx.s, NULL, &fx.p, fx.state };
+	const struct dc_term_src bare = { &fx.s, NULL, &fx.p, fx.state, Q0 };
 	struct dc_term t[DC_NTERMS];
 	const int nb = dc_terms_bind(&bare, t);
 	assert_int_equal(nb, DC_NTERMS - 1);
