@@ -35,7 +35,8 @@
 #      theta_c against eps (thetac_vs_eps.ini), n_w against R_r/(R_p - R_r)
 #      (nw_vs_ratio.ini), F_c against R_p - R_c (fc_vs_rp.ini, fc_vs_rp_far.ini), n_w against
 #      R_c/R_r (nw_vs_rc.ini) and against h (nw_vs_h.ini, each sheet's rows),
-#      N_max and theta_c against h (nmax_vs_h.ini): each dcone sweep +
+#      N_max and theta_c against h (nmax_vs_h.ini), the classic d-cone
+#      (dcone_liang_witten.ini, dcone_chaieb.ini, dcone_supports.ini): each dcone sweep +
 #      dcone fit, the fits printed beside the paper's slopes (reported, not
 #      pass/fail)
 #
@@ -220,6 +221,13 @@ if [ "${VALIDATE_STUDIES:-0}" = 1 ]; then
 	fit "$out/nmax_vs_h" --x h --y N_max --name nmax_h --expect 0 --no-figures
 	fit "$out/nmax_vs_h" --x h --y theta_c --name thetac_h --expect 0
 	echo "  the paper (Figs. 6c, 9c): N_max falls as h grows; theta_c much less dependent on h (max 0.66 rad)"
+	# the classic d-cone (docs/validation.md, "The classic d-cone"): theta_c
+	# under the single-grain clamp and the indenters, against eps
+	study dcone_liang_witten thetac_eps
+	sweep dcone_chaieb
+	sweep dcone_supports
+	echo "  the literature: theta_c ~ 1.105 rad (Liang & Witten's lattice), 0.96 +- 0.04 (Chaieb et al.),"
+	echo "  1.21 (the ideal d-cone, Cerda & Mahadevan)"
 fi
 
 echo
