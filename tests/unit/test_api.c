@@ -13,6 +13,7 @@
 #include <cmocka.h>
 
 #include "dcone/api.h"
+#include "dcone/terms.h"
 #include "io/steps_csv.h"
 #include "dcone/rundir.h"
 
@@ -81,7 +82,7 @@ static void test_driver_equals_rundir(void **state)
 
 	assert_int_equal(dc_driver_create(&d, c, err), DC_OK);
 	dc_case_free(c);   /* the driver has its copy */
-	double v, *f = malloc(3 * (size_t)dc_driver_n(d) * sizeof *f), e[4];
+	double v, *f = malloc(3 * (size_t)dc_driver_n(d) * sizeof *f), e[DC_NTERMS + 1];
 	assert_non_null(f);
 	assert_int_equal(dc_driver_value(d, "force", &v, err), DC_EINVAL);
 	assert_int_equal(dc_driver_step_index(d), -1);
