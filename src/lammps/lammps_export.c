@@ -206,7 +206,10 @@ static void var_s(FILE *f, const char *name, const char *v, const char *comment)
 	fprintf(f, "variable %-13s index %-24s # %s\n", name, v, comment);
 }
 
-/* The deck's lines: @G the support's group (its name: clamp), and the
+/* The deck's lines: a line that begins with ?g is written only for a
+ * support that holds atoms (its group, moved), ?i only for one that holds
+ * none (the indenter: the load is the variable d); @G the support's group
+ * (its name: clamp), and the
  * energy terms: @E their columns (E_stretch
  * E_bend ...), @$ the values of those columns in a print, @Q the LAMMPS
  * quantities they are, @V (a whole line) their definitions.  A term that
@@ -235,12 +238,21 @@ static void put_terms(FILE *f, char what, const unsigned char *on)
 static void lines(FILE *f, const char *const *text, const struct deck_ctx *dc)
 {
 	const unsigned char *on = dc->on;
+	/* a support that holds atoms is moved as their group; one that holds
+	 * none (the indenter, a term of its own) follows the load variable d */
+	const int group = dc->sup->n_fixed > 0;
 	for (; *text; text++) {
-		if (strcmp(*text, "@V") == 0) {
+		const char *line = *text;
+		if (line[0] == '?' && (line[1] == 'g' || line[1] == 'i')) {
+			if ((line[1] == 'g') != group)
+				continue;
+			line += 2;
+		}
+		if (strcmp(line, "@V") == 0) {
 			put_terms(f, 'V', on);
 			continue;
 		}
-		for (const char *c = *text; *c; c++) {
+		for (const char *c = line; *c; c++) {
 			if (c[0] == '@' && (c[1] == 'E' || c[1] == '$' || c[1] == 'Q'))
 				put_terms(f, *++c, on);
 			else if (c[0] == '@' && c[1] == 'G') {
@@ -281,12 +293,20 @@ static const char *const deck_usage[] = {
 	"#   fix's energy (fix_modify energy yes), so minimize and pe include it",
 	"#",
 	"# Protocols:",
-	"#   damped  fix nve on the free atoms, fix viscous gamma, the @G moved up at",
-	"#           pull_speed by fix move linear; md_steps = md_per_step * load_steps",
-	"#           MD steps take it to d_max",
-	"#   fire    for k = 0..load_steps: set the @G to d = k dd (displace_atoms by",
-	"#           dd), then minimize with min_style fire until the largest force on an",
-	"#           atom (min_modify norm max) is below ftol or max_iter iterations",
+	"?g#   damped  fix nve on the free atoms, fix viscous gamma, the @G moved up at",
+	"?g#           pull_speed by fix move linear; md_steps = md_per_step * load_steps",
+	"?g#           MD steps take it to d_max",
+	"?g#   fire    for k = 0..load_steps: set the @G to d = k dd (displace_atoms by",
+	"?g#           dd), then minimize with min_style fire until the largest force on an",
+	"?g#           atom (min_modify norm max) is below ftol or max_iter iterations",
+	"?i#   damped  fix nve on all atoms, fix viscous gamma, the indenter's travel",
+	"?i#           d = pull_speed time; md_steps = md_per_step * load_steps MD steps",
+	"?i#           take it to d_max",
+	"?i#   fire    for k = 0..load_steps: set the indenter to d = k dd, then minimize",
+	"?i#           with min_style fire until the largest force on an atom",
+	"?i#           (min_modify norm max) is below ftol or max_iter iterations.  No atom",
+	"?i#           is held: the sheet's rotation about the axis (which dcone gauges",
+	"?i#           for a sphere) and its sliding are left free, as FIRE leaves them",
 	"#",
 	"# Output (in the current directory):",
 	"#   damped.txt    one row every md_per_step MD steps (at each load step's d):",
@@ -298,10 +318,14 @@ static const char *const deck_usage[] = {
 	"#                 iterations converged",
 	"#   snapshots/step_NNNNNN.dump  (fire) load steps 0, dump_steps, ..., load_steps",
 	"#   log.lammps    LAMMPS's log (thermo output)",
-	"# d is the @G's height [mm], eps = d / (R_r - R_c), F = -(sum of the z forces",
-	"# on the @G atoms) [N] (dcone's reaction dE/dd at equilibrium), energies",
-	"# in mJ, residual the largest |f| on a free atom [N]; the dumps are LAMMPS",
-	"# text dumps that dcone's dump reader (dc_dump_read) and OVITO open.",
+	"?g# d is the @G's height [mm], eps = d / (R_r - R_c), F = -(sum of the z forces",
+	"?g# on the @G atoms) [N] (dcone's reaction dE/dd at equilibrium), energies",
+	"?g# in mJ, residual the largest |f| on a free atom [N]; the dumps are LAMMPS",
+	"?g# text dumps that dcone's dump reader (dc_dump_read) and OVITO open.",
+	"?i# d is the indenter's travel [mm], eps = d / R_r, F = the z force the sheet",
+	"?i# puts on the indenter, reversed (dcone's dE/dd) [N], energies in mJ,",
+	"?i# residual the largest |f| on an atom [N]; the dumps are LAMMPS text dumps",
+	"?i# that dcone's dump reader (dc_dump_read) and OVITO open.",
 	NULL
 };
 
@@ -315,7 +339,7 @@ static const char *const deck_system[] = {
 	"read_data       ${data_file}",
 	"mass            * ${mass}",
 	"group           free type 1",
-	"group           @G type 2",
+	"?ggroup           @G type 2",
 	NULL
 };
 
@@ -333,16 +357,19 @@ static const char *const deck_system_end[] = {
 static const char *const deck_common[] = {
 	"",
 	"# ---- measurements ----------------------------------------------------------",
-	"# the forces before any constraint (fix hold of the fire protocol zeroes the",
-	"# @G's), for the reaction on the @G",
-	"fix             fstore all store/force",
-	"compute         f@G @G reduce sum f_fstore[3]",
+	"?g# the forces before any constraint (fix hold of the fire protocol zeroes the",
+	"?g# @G's), for the reaction on the @G",
+	"?gfix             fstore all store/force",
+	"?gcompute         f@G @G reduce sum f_fstore[3]",
 	"compute         ncontact ringzone reduce sum v_ring_on",
 	"variable        fmag atom sqrt(fx*fx+fy*fy+fz*fz)",
 	"compute         fres free reduce max v_fmag",
-	"variable        d equal xcm(@G,z)",
+	"?gvariable        d equal xcm(@G,z)",
+	"?i# the indenter's travel: pull_speed time (damped; fire sets it per load step)",
+	"?ivariable        d equal ${pull_speed}*time",
 	"variable        eps equal v_d/${span}",
-	"variable        F equal -c_f@G",
+	"?gvariable        F equal -c_f@G",
+	"?ivariable        F equal v_F_indenter",
 	"@V",
 	"variable        n_contact equal c_ncontact",
 	"variable        residual equal c_fres",
@@ -357,7 +384,7 @@ static const char *const deck_common[] = {
 	"label           damped",
 	"fix             integrate free nve",
 	"fix             damp free viscous ${gamma}",
-	"fix             pull @G move linear 0.0 0.0 ${pull_speed}",
+	"?gfix             pull @G move linear 0.0 0.0 ${pull_speed}",
 	"fix             table all print ${md_per_step} \"$(step) $(time:%.10g) "
 	"$(v_d:%.17g) $(v_eps:%.17g) $(v_F:%.17g) @$ "
 	"$(v_n_contact:%.0f) $(v_residual:%.10g) $(ke:%.10g)\" &",
@@ -372,7 +399,7 @@ static const char *const deck_common[] = {
 	"",
 	"# ---- quasi-static load steps relaxed by FIRE ---------------------------------",
 	"label           fire",
-	"fix             hold @G setforce 0.0 0.0 0.0",
+	"?gfix             hold @G setforce 0.0 0.0 0.0",
 	"min_style       fire",
 	"min_modify      norm max",
 	"thermo          ${fire_thermo}",
@@ -384,9 +411,14 @@ static const char *const deck_common[] = {
 	"variable        k loop 0 ${load_steps}",
 	"label           fire_step",
 	"variable        kk equal ${k}",
-	"if \"${k} > 0\" then \"displace_atoms @G move 0.0 0.0 ${dd} units box\"",
+	"?gif \"${k} > 0\" then \"displace_atoms @G move 0.0 0.0 ${dd} units box\"",
+	"?ivariable        d equal ${k}*${dd}",
 	"variable        it0 equal $(step)",
 	"minimize        0.0 ${ftol} ${max_iter} ${max_eval}",
+	"?i# LAMMPS sets a dynamic group (the ring's zone) at a run's or a minimization's",
+	"?i# set-up, not during its iterations: run 0 sets it for the positions reached,",
+	"?i# so that the row below is the energy of the snapshot's positions",
+	"?irun             0",
 	"variable        conv equal v_residual<=${ftol}",
 	"print           \"${k} $(v_d:%.17g) $(v_eps:%.17g) $(v_F:%.17g) @$ "
 	"$(v_n_contact:%.0f) $(v_residual:%.10g) "
@@ -421,9 +453,10 @@ static int write_deck(FILE *f, const char *path, void *ctx, char *err)
 
 	fprintf(f, "# in.dcone: dcone's experiment in LAMMPS (written by dcone %s "
 	        "export-lammps)\n", dc_version());
-	fprintf(f, "#\n# The sheet, %s, is pulled up through a rigid ring.\n"
+	fprintf(f, "#\n# The sheet, %s, is %s up through a rigid ring.\n"
 	        "# %s: %d particles (%d %s, type 2; the rest type 1), %d bonds,\n"
 	        "# %d collinear triplets, as dcone builds them.\n", c->sup->ops->how,
+	        c->sup->n_fixed > 0 ? "pulled" : "pushed",
 	        c->o->data_name, s->n, c->sup->n_fixed, c->sup->ops->held, s->bonds.n, s->trip.n);
 	lines(f, deck_usage, c);
 	fprintf(f, "#\n# The dcone parameters it was exported from (dcone run's case.ini):\n");
@@ -506,13 +539,6 @@ int dc_lammps_export(const char *dir, const struct dc_setup *su,
 	const struct dc_params *p = &su->p;
 	const struct dc_sheet *s = &su->sheet;
 	const struct dc_ring *ring = &su->ring;
-	/* the deck moves a clamp group; an indenter (fix indent) it does not
-	 * write yet */
-	if (p->support == DC_SUPPORT_INDENT) {
-		snprintf(err, DC_ERRLEN, "export-lammps writes the deck of a clamped sheet: "
-		         "support = indent is not exported yet");
-		return DC_EINVAL;
-	}
 	struct dc_lammps_opts oo = *o;
 	struct dc_lammps_derived dv;
 	char path[4096];

@@ -97,6 +97,38 @@ static void indenter_per_particle(const void *data, int n, const double *x, doub
 	}
 }
 
+/* The deck's indenter: LAMMPS's fix indent, the same law (E = (K/3)
+ * delta^3, its energy f_indent, in the minimizer's energy by fix_modify),
+ * moved by the deck's load v_d (the travel [mm], which the deck defines);
+ * v_F_indenter the force on it along z, dE/dd [N] (fix indent's vector is
+ * the force the atoms put on the indenter: its z component is -dE/dd).
+ * The sphere's centre is (0, 0, d - R) on all atoms; the point is a plane
+ * z = d below which the centre particle alone (group centre) is pushed. */
+static void indenter_lammps(const void *data, enum dc_term_lammps_part part, FILE *f)
+{
+	const struct dc_indenter *in = data;
+	if (part == DC_TERM_LAMMPS_VARS) {
+		fprintf(f, "# indenter (indenter_radius = %.17g mm: %s)\n", in->R,
+		        in->R == 0.0 ? "a point force on the centre particle" : "a sphere");
+		dc_term_lammps_var(f, "indenter_k", in->K, "indenter_k [N/mm^2]: E = (K/3) delta^3");
+		if (in->R > 0.0)
+			dc_term_lammps_var(f, "indenter_R", in->R, "indenter_radius [mm]");
+	} else if (part == DC_TERM_LAMMPS_FIX) {
+		fprintf(f, "\n# ---- indenter: fix indent ---------------------------------------------------\n"
+		        "# its top at the travel d (variable d, the load); F_indenter = dE/dd [N]\n");
+		if (in->R > 0.0)
+			fprintf(f, "variable        zc equal v_d-${indenter_R}\n"
+			        "fix             indent all indent ${indenter_k} sphere 0.0 0.0 v_zc "
+			        "${indenter_R} side out units box\n");
+		else
+			fprintf(f, "group           centre id %d\n"
+			        "fix             indent centre indent ${indenter_k} plane z v_d lo "
+			        "units box\n", in->centre + 1);
+		fprintf(f, "fix_modify      indent energy yes\n"
+		        "variable        F_indenter equal -f_indent[3]\n");
+	}
+}
+
 static const char *const indenter_keys[] = { "indenter_radius", "indenter_k", NULL };
 
 const struct dc_term_ops dc_term_indenter = {
@@ -113,4 +145,5 @@ const struct dc_term_ops dc_term_indenter = {
 	.per_particle = indenter_per_particle,
 	.has_contact = 1,
 	.lammps_energy = "f_indent",
+	.lammps = indenter_lammps,
 };

@@ -4,7 +4,8 @@
 # the clamp of one particle (R_c = 0: the sheet's soft rotation about it,
 # turned exactly along Newton's steps, docs/model.md "Rigid modes") and
 # support = indent with a point indenter; their summary.json has theta_c;
-# indent refuses an R_c other than 0, and protocol = damped.
+# indent refuses an R_c other than 0, and protocol = damped; export-lammps
+# writes its deck (fix indent, point and sphere).
 # Run by ctest with DCONE_BIN and DCONE_SOURCE_DIR set; by hand:
 #   DCONE_BIN=build/dcone DCONE_SOURCE_DIR=. bash tests/cli/test_supports.sh
 set -euo pipefail
@@ -43,9 +44,18 @@ run "${small[@]}" support=indent protocol=damped -o bad2
 check "indent with protocol = damped is refused" [ "$status" -ne 0 ]
 check "the refusal says why: $err" grep -q 'does not move an indenter' <<<"$err"
 
-out=$("$DCONE_BIN" export-lammps "${small[@]:0:5}" support=indent -o lmp 2>&1) && st=0 || st=$?
-check "export-lammps of support = indent is refused, saying so: $out" \
-	bash -c "[ $st -ne 0 ] && grep -q 'support = indent is not exported yet' <<<'$out'"
+for r in 0 2; do
+	out=$("$DCONE_BIN" export-lammps "${small[@]:0:5}" support=indent indenter_radius=$r \
+	      -o lmp$r 2>&1) && st=0 || st=$?
+	check "export-lammps of support = indent, indenter_radius = $r, exits 0: $out" [ "$st" -eq 0 ]
+	check "its deck has the indenter's fix indent and no held group" \
+		bash -c "grep -q '^fix             indent .* indent ' lmp$r/in.dcone &&
+		         ! grep -q '^group           indent' lmp$r/in.dcone"
+done
+check "the point's fix indent is a plane on the centre particle" \
+	grep -q '^fix             indent centre indent .* plane z v_d lo' lmp0/in.dcone
+check "the sphere's fix indent is centred at d - R" \
+	grep -q '^fix             indent all indent .* sphere 0.0 0.0 v_zc' lmp2/in.dcone
 
 echo "$checks checks, $failures failures"
 [ "$failures" -eq 0 ]

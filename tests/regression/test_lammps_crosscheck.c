@@ -18,14 +18,21 @@
  *     and the fire protocol for two load steps on a small experiment, with
  *     the Hertz and with the Hooke contact law, clamped, and with the Hertz
  *     law pinned (support = pin: the deck's group of type-2 atoms is the
- *     pinned circle).  At the last load step the table's E_stretch, E_bend,
- *     E_contact (dcone's torus, evaluated in LAMMPS by fix addforce) and F
- *     (minus the z force on the support's atoms) must equal dcone's terms
- *     evaluated on the snapshot LAMMPS wrote, to 1e-9 relative, the
- *     snapshot's types must be the support's, and the ring must be
- *     touched.
+ *     pinned circle), and indented (support = indent, no atom held: a
+ *     point indenter, fix indent plane on the centre particle, and a sphere
+ *     of radius 2 mm, fix indent sphere, both moved by the deck's load
+ *     variable d; the damped protocol of the point too).  At the last load
+ *     step the table's E_stretch, E_bend, E_contact (dcone's torus,
+ *     evaluated in LAMMPS by fix addforce), E_indenter (fix indent's
+ *     energy) and F (minus the z force on the support's atoms; for indent
+ *     minus fix indent's z force on the indenter) must equal dcone's terms
+ *     and its support's force evaluated on the snapshot LAMMPS wrote, to
+ *     1e-9 relative (both evaluate the same closed-form laws at the same
+ *     positions, read back exactly: rounding, ~1e-15, in different
+ *     summation orders), the snapshot's types must be the support's, and
+ *     the ring (and the indenter) must be touched.
  *
- * Skipped (cmocka skip) only when lmp is not on the PATH.  About 4 lmp
+ * Skipped (cmocka skip) only when lmp is not on the PATH.  About 9 lmp
  * processes; their start-up (seconds on a loaded machine) is most of the
  * time. */
 #include <math.h>
@@ -49,6 +56,7 @@
 #include "dcone/params.h"
 #include "protocol/protocol.h"
 #include "support/support.h"
+#include "terms/term.h"
 
 #include "testutil.h"
 
@@ -446,9 +454,10 @@ static int last_row(const char *path, double *v, int ncol)
 }
 
 /* Exports the small experiment with contact law `law` (and Hooke's ramp,
- * 0: none) and support `support` into dir. */
+ * 0: none) and support `support` (for indent: R_c = 0 and an indenter of
+ * radius R_ind, 0: the point) into dir. */
 static struct dc_experiment *export_small(const char *dir, int law, double ramp, int support,
-                                          struct dc_params *p)
+                                          double R_ind, struct dc_params *p)
 {
 	char err[DC_ERRLEN] = "";
 	dc_params_defaults(p);
@@ -465,6 +474,10 @@ static struct dc_experiment *export_small(const char *dir, int law, double ramp,
 	p->contact_k = 0;      /* auto, for the law */
 	p->contact_ramp = ramp;
 	p->support = support;
+	if (support == DC_SUPPORT_INDENT) {
+		p->R_c = 0;
+		p->indenter_radius = R_ind;
+	}
 	if (dc_params_resolve(p, NULL, err) != DC_OK)
 		fail_msg("%s", err);
 	struct dc_experiment *ex;
@@ -509,7 +522,36 @@ static void check_fire(const char *dir, const struct dc_experiment *ex, const ch
 			F -= f[3 * i + 2];
 			d += fr.x[3 * i + 2];
 		}
-	d /= sup->n_fixed;
+	if (sup->n_fixed > 0)
+		d /= sup->n_fixed;
+	else
+		d = row[1];   /* the indenter's travel: the deck's load, checked below */
+	/* the indenter (support = indent): its term at the travel d, its force
+	 * the support's (dE/dd), against fix indent's energy and z force */
+	int slot = -1;
+	for (int k = 0; k < DC_NTERMS; k++)
+		if (dc_term_registry[k] == &dc_term_indenter)
+			slot = k;
+	assert_true(slot >= 0);
+	double Ei = 0;
+	int ni = 0;
+	if (sup->n_fixed == 0) {
+		const struct dc_term_src src = { s, ring, p, NULL, d };
+		struct dc_term t[DC_NTERMS];
+		const int nt = dc_terms_bind(&src, t);
+		for (int k = 0; k < nt; k++)
+			if (t[k].ops == &dc_term_indenter) {
+				struct dc_term_contact tc = { 0, 0.0 };
+				Ei = t[k].ops->energy(t[k].data, n, fr.x, &tc);
+				ni = tc.n_contact;
+			}
+		F = dc_support_force(sup, d, fr.x, f);
+		print_message("  indenter (radius %g mm): %d particles in contact, E_i %.9g mJ "
+		              "(LAMMPS %.9g), relative difference %.2e\n", p->indenter_radius, ni,
+		              Ei, row[4 + slot], rel(Ei, row[4 + slot]));
+		assert_true(ni > 0 && Ei > 0);
+	}
+	assert_true(rel(Ei, row[4 + slot]) < TOL);
 	print_message("fire (%s contact), step %d: d %.6g mm (LAMMPS %.6g), F %.9g N "
 	              "(LAMMPS %.9g), E_s %.9g, E_b %.9g, E_c %.9g mJ (LAMMPS %.9g %.9g %.9g), "
 	              "contacts %d (LAMMPS %g), residual %.3g N after %g iterations\n",
@@ -542,21 +584,26 @@ static void test_exported_deck_runs(void **state)
 	char err[DC_ERRLEN] = "", path[PATHLEN], sub[512];
 	/* hooke-ramp: a ramp of 3e-5 mm, below the largest penetration at the
 	 * last step (asserted in check_fire), so both of its pieces are used;
-	 * hertz-pin: the Hertz law with support = pin */
-	enum { NCASE = 4 };
+	 * hertz-pin: the Hertz law with support = pin; indent-point and
+	 * indent-sphere: support = indent (no atom held), the point indenter
+	 * and a sphere of radius 2 mm (fix indent) */
+	enum { NCASE = 6 };
 	static const int laws[NCASE] = { DC_CONTACT_HERTZ, DC_CONTACT_HOOKE, DC_CONTACT_HOOKE,
-	                                 DC_CONTACT_HERTZ };
-	static const double ramps[NCASE] = { 0.0, 0.0, 3e-5, 0.0 };
+	                                 DC_CONTACT_HERTZ, DC_CONTACT_HERTZ, DC_CONTACT_HERTZ };
+	static const double ramps[NCASE] = { 0.0, 0.0, 3e-5, 0.0, 0.0, 0.0 };
 	static const int supports[NCASE] = { DC_SUPPORT_CLAMP, DC_SUPPORT_CLAMP, DC_SUPPORT_CLAMP,
-	                                     DC_SUPPORT_PIN };
-	static const char *const law_name[NCASE] = { "hertz", "hooke", "hooke-ramp", "hertz-pin" };
+	                                     DC_SUPPORT_PIN, DC_SUPPORT_INDENT, DC_SUPPORT_INDENT };
+	static const double R_ind[NCASE] = { 0, 0, 0, 0, 0.0, 2.0 };
+	static const char *const law_name[NCASE] = { "hertz", "hooke", "hooke-ramp", "hertz-pin",
+	                                             "indent-point", "indent-sphere" };
 
 	for (int l = 0; l < NCASE; l++) {
 		snprintf(sub, sizeof sub, "%.400s/%.16s", dir, law_name[l]);
 		if (dc_io_mkdir(sub, err) != DC_OK)
 			fail_msg("%s", err);
-		struct dc_experiment *ex = export_small(sub, laws[l], ramps[l], supports[l], &p);
-		if (l == 0) {
+		struct dc_experiment *ex = export_small(sub, laws[l], ramps[l], supports[l], R_ind[l],
+		                                        &p);
+		if (l == 0 || l == 4) {
 			/* damped: a few hundred MD steps; the table and the dump */
 			run_lmp(sub, "", "in.dcone", "-var md_steps 400 -var md_per_step 100");
 			/* damped.txt: md_step time d eps F, the terms' energies,
@@ -565,6 +612,9 @@ static void test_exported_deck_runs(void **state)
 			assert_int_equal(last_row(join(path, sub, "damped.txt"), row, 8 + DC_NTERMS), 5);
 			assert_true(row[0] == 400);
 			assert_true(row[2] > 0 && isfinite(row[4]));   /* d > 0, F finite */
+			/* the indenter's travel is the load variable: pull_speed time */
+			if (supports[l] == DC_SUPPORT_INDENT)
+				assert_true(rel(row[2], row[1] * 1.0) < TOL);
 			struct dc_dump_frame *frames;
 			int nframes;
 			if (dc_dump_read(join(path, sub, "damped.dump"), &frames, &nframes, err) != DC_OK)
