@@ -28,14 +28,7 @@ const struct dc_protocol_ops *dc_protocol_find(const char *name, char *err)
 
 const struct dc_protocol_ops *dc_protocol_of(const struct dc_params *p, char *err)
 {
-	const struct dc_param_info *pi = dc_params_info(dc_params_index("protocol"));
-	int n = 0;
-	while (pi->names[n])
-		n++;
-	if (p->protocol < 0 || p->protocol >= n) {
-		snprintf(err, DC_ERRLEN, "protocol = %d is not a protocol of the parameter table",
-		         p->protocol);
-		return NULL;
-	}
-	return dc_protocol_find(pi->names[p->protocol], err);
+	char name[64];   /* the value's name (an out-of-range value: its number) */
+	dc_params_format_value(p, dc_params_index("protocol"), name, sizeof name);
+	return dc_protocol_find(name, err);
 }

@@ -50,16 +50,9 @@ int dc_support_init(struct dc_support *s, const char *name, const struct dc_shee
 int dc_support_init_of(struct dc_support *s, const struct dc_params *p, const struct dc_sheet *sheet,
                        const double off[2], char *err)
 {
-	const struct dc_param_info *pi = dc_params_info(dc_params_index("support"));
-	int n = 0;
-	while (pi->names[n])
-		n++;
-	if (p->support < 0 || p->support >= n) {
-		memset(s, 0, sizeof *s);
-		snprintf(err, DC_ERRLEN, "support = %d is not a support of the parameter table", p->support);
-		return DC_EINVAL;
-	}
-	return dc_support_init(s, pi->names[p->support], sheet, off, p, err);
+	char name[64];   /* the value's name (an out-of-range value: its number) */
+	dc_params_format_value(p, dc_params_index("support"), name, sizeof name);
+	return dc_support_init(s, name, sheet, off, p, err);
 }
 
 void dc_support_free(struct dc_support *s)
