@@ -574,6 +574,12 @@ static void legend_right(int n, const char *const *text, const int *col)
 	plschr(0, 1.1);
 }
 
+/* The eps axis's label: eps as the run defines it. */
+static const char *eps_axis(const struct dc_plot_series *s)
+{
+	return s->eps_of_R_r ? "confinement #ge = d/R#dr#u" : "confinement #ge = d/(R#dr#u - R#dc#u)";
+}
+
 int dc_plot_force(const char *path, const struct dc_plot_series *s, char *err)
 {
 	struct fig f;
@@ -592,8 +598,12 @@ int dc_plot_force(const char *path, const struct dc_plot_series *s, char *err)
 	pladv(0);
 	plschr(0, 1.1);
 	plvpor(0.09, 0.64, 0.14, 0.88);
-	frame(&x, &y, "confinement #ge = d/(R#dr#u - R#dc#u)", "force on the clamp F [N]");
-	plmtex("t", 3.0, 0.5, 0.5, "force on the clamp");
+	char ylab[96], title[80];
+	const char *on = s->load_on ? s->load_on : "clamp";
+	snprintf(ylab, sizeof ylab, "force on the %s F [N]", on);
+	snprintf(title, sizeof title, "force on the %s", on);
+	frame(&x, &y, eps_axis(s), ylab);
+	plmtex("t", 3.0, 0.5, 0.5, title);
 	plcol0(3);
 	plwidth(2);
 	line_finite(s->n, s->eps, s->force, 0);
@@ -686,7 +696,7 @@ int dc_plot_energy(const char *path, const struct dc_plot_series *s, char *err)
 	pladv(0);
 	plschr(0, 1.1);
 	plvpor(0.10, 0.70, 0.14, 0.88);
-	frame(&x, &y, "confinement #ge = d/(R#dr#u - R#dc#u)", "energy [mJ]");
+	frame(&x, &y, eps_axis(s), "energy [mJ]");
 	plmtex("t", 3.0, 0.5, 0.5, "energy of the sheet (log scale)");
 	plwidth(2);
 	const char *text[DC_NTERMS + 1];

@@ -39,6 +39,10 @@ struct dc_plot_series {
 	const int *ev_n_before, *ev_n_after;              /* nev: cones before and after, or NULL */
 	double F_c, eps_c;                                /* the critical force [N] at eps_c,
 	                                                     NAN: no cone */
+	const char *load_on;                              /* what the force acts on: "clamp";
+	                                                     NULL: "clamp" */
+	int eps_of_R_r;                                   /* 1: eps = d/R_r (R_c = 0), 0: the
+	                                                     axis says d/(R_r - R_c) */
 };
 /* force.png: F against eps, F_c marked and labelled, each event a numbered
  * dashed line, explained in a legend beside the axes. */

@@ -291,6 +291,10 @@ static int write_script(const struct dc_obs_out *o, const char *dir, enum figure
 		     cJSON_AddBoolToObject(c, "diverging", top->diverging) &&
 		     cJSON_AddBoolToObject(c, "per_panel", top->per_panel) &&
 		     cJSON_AddNumberToObject(c, "clip_pct", top->clip_pct);
+	if (ok && (f == FIG_FORCE || f == FIG_ENERGY))
+		ok = cJSON_AddStringToObject(c, "load_on", o->support->ops->load_on) &&
+		     cJSON_AddStringToObject(c, "eps_def",
+		                             o->sheet->p.R_c == 0 ? "d/R_r" : "d/(R_r - R_c)");
 	if (ok && f == FIG_ENERGY) {
 		/* the energy curves: one per term of the list, its steps.csv
 		 * column and legend */
@@ -355,7 +359,8 @@ int dc_obs_out_write_figures(struct dc_obs_out *o, const char *dir, const struct
 	struct dc_plot_series ps = {
 		.n = nrows, .eps = buf, .force = buf + nrows, .nterm = DC_NTERMS, .nev = nev,
 		.ev_eps = ev_eps, .ev_force = ev_force, .ev_n_before = evn, .ev_n_after = evn + ne,
-		.F_c = sum.F_c, .eps_c = sum.eps_c,
+		.F_c = sum.F_c, .eps_c = sum.eps_c, .load_on = o->support->ops->load_on,
+		.eps_of_R_r = o->sheet->p.R_c == 0,
 	};
 	for (int t = 0; t < DC_NTERMS; t++) {
 		ps.E[t] = buf + (2 + t) * (size_t)nrows;

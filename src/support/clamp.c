@@ -34,6 +34,7 @@ const struct dc_support_ops dc_support_clamp = {
 	.name = "clamp",
 	.held = "clamped",
 	.how = "clamped at its centre",
+	.load_on = "clamp",
 	.shape = DC_SUPPORT_SHAPE_DISK,
 	.init = clamp_init,
 	.place = dc_support_rigid_place,

@@ -105,6 +105,7 @@ const struct dc_support_ops dc_support_indent = {
 	.name = "indent",
 	.held = "held",
 	.how = "lying free on the ring, pushed by an indenter at its centre",
+	.load_on = "indenter",
 	.shape = DC_SUPPORT_SHAPE_NONE,
 	.init = indent_init,
 	.release = indent_release,

@@ -116,6 +116,7 @@ const struct dc_support_ops dc_support_pin = {
 	.name = "pin",
 	.held = "pinned",
 	.how = "pinned on the circle r = R_c",
+	.load_on = "pinned circle",
 	.shape = DC_SUPPORT_SHAPE_CIRCLE,
 	.init = pin_init,
 	.release = pin_release,

@@ -36,6 +36,7 @@ struct dc_support_ops {
 	const char *name;     /* the value of the parameter; the LAMMPS group's name */
 	const char *held;     /* what the outputs call the fixed particles: "clamped" */
 	const char *how;      /* the sheet "clamped at its centre": how it is held */
+	const char *load_on;  /* what the reported force acts on, in the figures: "clamp" */
 	enum dc_support_shape shape;
 	/* Sets s->fixed and the rigid modes it leaves (s->modes, s->n_modes:
 	 * gauge.h; s->sheet and s->off are set); may set s->data. */

@@ -42,6 +42,16 @@ for f in "${figures[@]}"; do
 	check "figures/$f.py is executable" [ -x "r/figures/$f.py" ]
 done
 
+# the force figure names what the force acts on and eps as the run defines
+# it: the clamp and d/(R_r - R_c) here; the indenter and d/R_r (R_c = 0)
+check "the clamp run's force figure: the clamp and d/(R_r - R_c)" \
+	grep -q '"load_on":"clamp","eps_def":"d/(R_r - R_c)"' r/figures/force.py
+run -o ri support=indent R_p=10 R_r=6.67 steps=2 eps_max=0.05 dump_every=0 -j 1 -q
+check "an indented run succeeds (status $status: $err)" [ "$status" -eq 0 ]
+check "its force figure: the indenter and d/R_r" \
+	grep -q '"load_on":"indenter","eps_def":"d/R_r"' ri/figures/force.py
+check "figures/force.png of the indented run is a complete PNG" png_ok ri/figures/force.png
+
 # dcone plot --format
 for fmt in pdf svg; do
 	status=0

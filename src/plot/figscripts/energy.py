@@ -17,7 +17,7 @@ if os.path.exists(evp):
         ax.axvline(e, ls="--", lw=0.8, color="0.5", label="cone events" if k == 0 else None)
 if top > 0:
     ax.set_ylim(bottom=top * 1e-6)
-ax.set_xlabel(r"confinement $\epsilon = d/(R_r - R_c)$")
+ax.set_xlabel(r"confinement $\epsilon = %s$" % CONFIG["eps_def"])
 ax.set_ylabel("energy [mJ]")
 ax.set_title("energy of the sheet (log scale)")
 ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)

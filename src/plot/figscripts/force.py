@@ -1,4 +1,4 @@
-# --- force.py: the force on the clamp against eps, F_c and the events ---
+# --- force.py: the force on the support (clamp, pin, indenter) against eps, F_c and the events ---
 steps = read_csv(here(CONFIG["dir"], "steps.csv"))
 fig, ax = plt.subplots(figsize=(10, 6), constrained_layout=True)
 ax.plot(steps["eps"], steps["force"], color="C0", lw=2, label=r"$F(\epsilon)$")
@@ -21,11 +21,11 @@ if isinstance(Fc, (int, float)) and isinstance(ec, (int, float)):
     ax.plot([ec], [Fc], "x", color="C2", ms=11, mew=2.5,
             label=r"$F_c$ = %.4g N at $\epsilon_c$ = %.3g" % (Fc, ec))
     ax.axhline(Fc, ls=":", lw=1, color="C2")
-ax.set_xlabel(r"confinement $\epsilon = d/(R_r - R_c)$")
-ax.set_ylabel("force on the clamp $F$ [N]")
+ax.set_xlabel(r"confinement $\epsilon = %s$" % CONFIG["eps_def"])
+ax.set_ylabel("force on the %s $F$ [N]" % CONFIG["load_on"])
 ax.set_ylim(bottom=min(0, np.nanmin(steps["force"])))
 leg = ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False)
 if lines:
     ax.text(1.04, 0.70, "\n".join(lines[:15]), transform=ax.transAxes, va="top", fontsize=9)
-ax.set_title("force on the clamp", pad=28)
+ax.set_title("force on the %s" % CONFIG["load_on"], pad=28)
 save(fig)
