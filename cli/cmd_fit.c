@@ -18,7 +18,7 @@
 
 static const char usage[] =
 	"usage: dcone fit DIR [--relation NAME ...] [--x EXPR --y EXPR [--name NAME]\n"
-	"                 [--expect SLOPE] [--per-point]] [--conf C] [--no-figures]\n"
+	"                 [--expect SLOPE] [--per-point] [--linear]] [--conf C] [--no-figures]\n"
 	"       dcone fit --list\n"
 	"\n"
 	"Fits y = C x^b by least squares on ln y against ln x over the rows of\n"
@@ -31,7 +31,9 @@ static const char usage[] =
 	"each run.  Writes DIR/fits.json, DIR/fits/NAME.png and beside it NAME.py, a\n"
 	"matplotlib script that redraws it from fits.json (docs/output.md).\n"
 	"Without --relation and --x/--y, every built-in relation is tried; one the\n"
-	"table cannot support is skipped with the reason.\n"
+	"table cannot support is skipped with the reason.  --linear (and the relation\n"
+	"thetac_h0) fits the straight line y = a + b x instead, reporting a, the\n"
+	"extrapolation to x = 0, with its interval.\n"
 	"\n"
 	"      --relation NAME   fit this built-in relation (repeatable)\n"
 	"      --x EXPR          x of a relation of your own (with --y)\n"
@@ -39,6 +41,8 @@ static const char usage[] =
 	"      --name NAME       its name (default: custom)\n"
 	"      --expect SLOPE    the slope it should have (for the figure and fits.json)\n"
 	"      --per-point       fit it per point, to the columns of each point's steps.csv\n"
+	"      --linear          fit it as the straight line y = a + b x (x, y any finite\n"
+	"                        values): a is its value at x = 0, with its interval\n"
 	"      --conf C          confidence level, in (0, 1) (default 0.95)\n"
 	"      --no-figures      write fits.json only\n"
 	"      --list            list the built-in relations\n"
@@ -52,6 +56,8 @@ static int list_relations(void)
 		printf("%-12s y = %s\n%-12s x = %s\n", r[k].name, r[k].y, "", r[k].x);
 		if (r[k].per_point)
 			printf("%-12s per point, over the rows of its steps.csv\n", "");
+		if (r[k].linear)
+			printf("%-12s the straight line y = a + b x: a is the extrapolation to x = 0\n", "");
 		if (isfinite(r[k].expected))
 			printf("%-12s expected slope %g", "", r[k].expected);
 		else
@@ -71,8 +77,8 @@ static int parse_double(const char *s, double *v)
 
 int cmd_fit(int argc, char **argv)
 {
-	enum { OPT_REL = 256, OPT_X, OPT_Y, OPT_NAME, OPT_EXPECT, OPT_PER, OPT_CONF, OPT_NOFIG,
-	       OPT_LIST };
+	enum { OPT_REL = 256, OPT_X, OPT_Y, OPT_NAME, OPT_EXPECT, OPT_PER, OPT_LINEAR, OPT_CONF,
+	       OPT_NOFIG, OPT_LIST };
 	static const struct option opts[] = {
 		{ "relation", required_argument, NULL, OPT_REL },
 		{ "x", required_argument, NULL, OPT_X },
@@ -80,6 +86,7 @@ int cmd_fit(int argc, char **argv)
 		{ "name", required_argument, NULL, OPT_NAME },
 		{ "expect", required_argument, NULL, OPT_EXPECT },
 		{ "per-point", no_argument, NULL, OPT_PER },
+		{ "linear", no_argument, NULL, OPT_LINEAR },
 		{ "conf", required_argument, NULL, OPT_CONF },
 		{ "no-figures", no_argument, NULL, OPT_NOFIG },
 		{ "list", no_argument, NULL, OPT_LIST },
@@ -89,7 +96,7 @@ int cmd_fit(int argc, char **argv)
 	int nbuiltin;
 	const struct dc_relation *builtin = dc_relations(&nbuiltin);
 	struct dc_relation *rel = calloc((size_t)(argc + nbuiltin + 1), sizeof *rel);
-	struct dc_relation custom = { "custom", NULL, NULL, NAN, "", "your own relation", 0, NULL, NULL };
+	struct dc_relation custom = { "custom", NULL, NULL, NAN, "", "your own relation", 0, NULL, NULL, 0 };
 	double conf = 0.95;
 	int nrel = 0, figures = 1, c, status = CLI_OK;
 
@@ -123,6 +130,7 @@ int cmd_fit(int argc, char **argv)
 				                         optarg);
 			break;
 		case OPT_PER: custom.per_point = 1; break;
+		case OPT_LINEAR: custom.linear = 1; break;
 		case OPT_NOFIG: figures = 0; break;
 		case OPT_LIST:
 			free(rel);
@@ -139,6 +147,9 @@ int cmd_fit(int argc, char **argv)
 		status = cli_usage_error("fit", "expected one sweep directory. See 'dcone fit -h'.");
 	if (status == CLI_OK && (!custom.x) != (!custom.y))
 		status = cli_usage_error("fit", "--x and --y go together");
+	if (status == CLI_OK && custom.linear && !custom.x)
+		status = cli_usage_error("fit", "--linear needs --x and --y (the built-in "
+		                         "relations say themselves whether they are straight lines)");
 	if (status == CLI_OK && custom.per_point && !custom.x)
 		status = cli_usage_error("fit", "--per-point needs --x and --y (the built-in "
 		                         "relations say themselves whether they are per point)");
@@ -180,6 +191,9 @@ int cmd_fit(int argc, char **argv)
 		}
 		printf("%-12s slope %.4g, %.0f %% CI [%.4g, %.4g], n = %d", r->name, r->fit.slope,
 		       100 * conf, r->fit.slope_lo, r->fit.slope_hi, r->n);
+		if (r->fit.linear)
+			printf(", at x = 0: %.4g, %.0f %% CI [%.4g, %.4g]", r->fit.intercept, 100 * conf,
+			       r->fit.intercept_lo, r->fit.intercept_hi);
 		if (isfinite(r->rel.expected))
 			printf(", expected %g (%s)", r->rel.expected,
 			       r->rel.expected >= r->fit.slope_lo && r->rel.expected <= r->fit.slope_hi

@@ -36,7 +36,8 @@
 #      (nw_vs_ratio.ini), F_c against R_p - R_c (fc_vs_rp.ini, fc_vs_rp_far.ini), n_w against
 #      R_c/R_r (nw_vs_rc.ini) and against h (nw_vs_h.ini, each sheet's rows),
 #      N_max and theta_c against h (nmax_vs_h.ini), the classic d-cone
-#      (dcone_liang_witten.ini, dcone_chaieb.ini, dcone_supports.ini): each dcone sweep +
+#      (dcone_liang_witten.ini, dcone_chaieb.ini, dcone_supports.ini,
+#      dcone_supports_9a.ini, dcone_thickness.ini, dcone_fig9b.ini): each dcone sweep +
 #      dcone fit, the fits printed beside the paper's slopes (reported, not
 #      pass/fail)
 #
@@ -226,6 +227,17 @@ if [ "${VALIDATE_STUDIES:-0}" = 1 ]; then
 	study dcone_liang_witten thetac_eps
 	sweep dcone_chaieb
 	sweep dcone_supports
+	sweep dcone_supports_9a
+	# the approach to the ideal d-cone: theta_c at eps_max against
+	# (h/R_r)^(1/3), its value at h -> 0 with its interval
+	study dcone_thickness thetac_h0
+	# Fig. 9b: theta_c/1.21 against 1 - R_r/R_p, clamp and indenter apart
+	sweep dcone_fig9b
+	for s in clamp indent; do
+		rows_where "$out/dcone_fig9b/sweep.csv" support "$s" "$out/dcone_fig9b-$s"
+		echo "  support = $s:"
+		fit "$out/dcone_fig9b-$s" --relation thetac_rp
+	done
 	echo "  the literature: theta_c ~ 1.105 rad (Liang & Witten's lattice), 0.96 +- 0.04 (Chaieb et al.),"
 	echo "  1.21 (the ideal d-cone, Cerda & Mahadevan)"
 fi

@@ -1,8 +1,9 @@
-/* Log-log fits with Student-t confidence intervals, and the paper's
+/* Log-log and straight-line fits with Student-t confidence intervals, and the paper's
  * relations (dcone/fit.h). */
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "dcone/fit.h"
 
@@ -16,27 +17,31 @@ const double dc_fit_theta_dcone = 1.21;
 static const struct dc_relation relations[] = {
 	{ "fc_gap", "R_r - R_c", "F_c", -2, "h,E,R_p",
 	  "critical force against the gap between clamp and ring: F_c ~ (R_r - R_c)^-2", 0,
-	  "gap R#dr#u - R#dc#u [mm]", "critical force F#dc#u [N]" },
+	  "gap R#dr#u - R#dc#u [mm]", "critical force F#dc#u [N]", 0 },
 	{ "fc_h", "h", "F_c", 3, "R_p,R_r,R_c,E",
 	  "critical force against the thickness: F_c ~ h^3", 0,
-	  "thickness h [mm]", "critical force F#dc#u [N]" },
+	  "thickness h [mm]", "critical force F#dc#u [N]", 0 },
 	{ "fc_collapse", "h*(R_p - R_c)/(R_r - R_c)^2", "F_c*(1 - nu^2)/(E*h^2)", 1, "",
 	  "the collapse of F_c: slope 1 is what F_c ~ h^3 and F_c ~ (R_r - R_c)^-2 give", 0,
-	  "h (R#dp#u - R#dc#u)/(R#dr#u - R#dc#u)#u2#d  [1]", "F#dc#u (1 - #gn#u2#d)/(E h#u2#d)  [1]" },
+	  "h (R#dp#u - R#dc#u)/(R#dr#u - R#dc#u)#u2#d  [1]", "F#dc#u (1 - #gn#u2#d)/(E h#u2#d)  [1]", 0 },
 	{ "nw_ratio", "R_r/(R_p - R_r)", "n_w", 0.5, "h,E",
 	  "wrinkle number at the onset of cones against R_r/(R_p - R_r) (the ring or the "
 	  "sheet varied)", 0,
-	  "R#dr#u/(R#dp#u - R#dr#u)  [1]", "wrinkle number n#dw#u at the first cone  [1]" },
+	  "R#dr#u/(R#dp#u - R#dr#u)  [1]", "wrinkle number n#dw#u at the first cone  [1]", 0 },
 	{ "thetac_rc", "1 - R_c/R_r", "theta_c/theta_dcone", 1, "",
 	  "cone half-angle over the d-cone's 1.21 rad against 1 - R_c/R_r", 0,
-	  "1 - R#dc#u/R#dr#u  [1]", "#gh#dc#u/#gh#dd-cone#u  [1]" },
+	  "1 - R#dc#u/R#dr#u  [1]", "#gh#dc#u/#gh#dd-cone#u  [1]", 0 },
 	{ "thetac_rp", "1 - R_r/R_p", "theta_c/theta_dcone", 1, "",
 	  "cone half-angle over the d-cone's 1.21 rad against 1 - R_r/R_p", 0,
-	  "1 - R#dr#u/R#dp#u  [1]", "#gh#dc#u/#gh#dd-cone#u  [1]" },
+	  "1 - R#dr#u/R#dp#u  [1]", "#gh#dc#u/#gh#dd-cone#u  [1]", 0 },
+	{ "thetac_h0", "(h/R_r)^(1/3)", "theta_c", NAN, "R_p,R_r,R_c,support,indenter_radius,eps_max",
+	  "the cone half-angle against (h/R_r)^(1/3) at fixed in-plane geometry, a straight line: "
+	  "its intercept is theta_c extrapolated to h -> 0 (the ideal d-cone: 1.21 rad)", 0,
+	  "(h/R#dr#u)#u1/3#d  [1]", "cone half-angle #gh#dc#u [rad]", 1 },
 	{ "thetac_eps", "eps", "theta_c", 0, "",
 	  "per point: the major cones' mean half-angle against eps over the steps with a cone "
 	  "(constant away from the d-cone limit)", 1,
-	  "confinement #ge  [1]", "cone half-angle #gh#dc#u [rad]" },
+	  "confinement #ge  [1]", "cone half-angle #gh#dc#u [rad]", 0 },
 };
 
 const struct dc_relation *dc_relations(int *n)
@@ -132,8 +137,60 @@ double dc_student_t_quantile(double p, double dof)
 
 /* ---- the fit -------------------------------------------------------------------- */
 
-int dc_fit_loglog(int n, const double *x, const double *y, double conf, struct dc_fit *f,
-                  char *err)
+/* Least squares of v = a + b u over n points (u, v finite; the caller
+ * checked n >= 2 and conf), with Student-t intervals of b and a. */
+static int fit_line(int n, const double *u, const double *v, double conf, struct dc_fit *f,
+                    char *err)
+{
+	double mu = 0, mv = 0;
+	for (int i = 0; i < n; i++) {
+		mu += u[i];
+		mv += v[i];
+	}
+	mu /= n;
+	mv /= n;
+	double suu = 0, suv = 0, svv = 0;
+	for (int i = 0; i < n; i++) {
+		double du = u[i] - mu, dv = v[i] - mv;
+		suu += du * du;
+		suv += du * dv;
+		svv += dv * dv;
+	}
+	if (!(suu > 0)) {
+		snprintf(err, DC_ERRLEN, "the %d points have one x: no slope to fit", n);
+		return DC_EINVAL;
+	}
+	f->n = n;
+	f->slope = suv / suu;
+	f->intercept = mv - f->slope * mu;
+	double rss = 0;
+	for (int i = 0; i < n; i++) {
+		double r = v[i] - f->intercept - f->slope * u[i];
+		rss += r * r;
+	}
+	f->r2 = svv > 0 ? 1 - rss / svv : 1;
+	if (n > 2) {
+		double s2 = rss / (n - 2), sumu2 = 0;
+		for (int i = 0; i < n; i++)
+			sumu2 += u[i] * u[i];
+		f->slope_se = sqrt(s2 / suu);
+		f->intercept_se = sqrt(s2 * sumu2 / (n * suu));
+		f->t = dc_student_t_quantile(0.5 * (1 + conf), n - 2);
+		f->slope_lo = f->slope - f->t * f->slope_se;
+		f->slope_hi = f->slope + f->t * f->slope_se;
+		f->intercept_lo = f->intercept - f->t * f->intercept_se;
+		f->intercept_hi = f->intercept + f->t * f->intercept_se;
+	} else {
+		f->slope_se = f->intercept_se = f->t = f->slope_lo = f->slope_hi = NAN;
+		f->intercept_lo = f->intercept_hi = NAN;
+	}
+	return DC_OK;
+}
+
+/* The checks both fits share: n, conf and the points (finite; > 0 for a
+ * log-log fit). */
+static int fit_args(int n, const double *x, const double *y, double conf, int linear,
+                    char *err)
 {
 	if (n < 2) {
 		snprintf(err, DC_ERRLEN, "a fit needs at least 2 points, got %d", n);
@@ -143,50 +200,49 @@ int dc_fit_loglog(int n, const double *x, const double *y, double conf, struct d
 		snprintf(err, DC_ERRLEN, "confidence %g must be in (0, 1)", conf);
 		return DC_EINVAL;
 	}
-	double mx = 0, my = 0;
-	for (int i = 0; i < n; i++) {
-		if (!(x[i] > 0 && y[i] > 0 && isfinite(x[i]) && isfinite(y[i]))) {
-			snprintf(err, DC_ERRLEN, "point %d (x = %g, y = %g): a log-log fit needs finite "
-			         "x > 0 and y > 0", i, x[i], y[i]);
+	for (int i = 0; i < n; i++)
+		if (!(isfinite(x[i]) && isfinite(y[i]) && (linear || (x[i] > 0 && y[i] > 0)))) {
+			snprintf(err, DC_ERRLEN, "point %d (x = %g, y = %g): a %s needs finite %s", i, x[i],
+			         y[i], linear ? "fit" : "log-log fit", linear ? "x and y" : "x > 0 and y > 0");
 			return DC_EINVAL;
 		}
-		mx += log(x[i]);
-		my += log(y[i]);
-	}
-	mx /= n;
-	my /= n;
-	double sxx = 0, sxy = 0, syy = 0;
-	for (int i = 0; i < n; i++) {
-		double dx = log(x[i]) - mx, dy = log(y[i]) - my;
-		sxx += dx * dx;
-		sxy += dx * dy;
-		syy += dy * dy;
-	}
-	if (!(sxx > 0)) {
-		snprintf(err, DC_ERRLEN, "the %d points have one x: no slope to fit", n);
-		return DC_EINVAL;
-	}
-	f->n = n;
-	f->slope = sxy / sxx;
-	f->intercept = my - f->slope * mx;
-	f->prefactor = exp(f->intercept);
-	double rss = 0;
-	for (int i = 0; i < n; i++) {
-		double r = log(y[i]) - f->intercept - f->slope * log(x[i]);
-		rss += r * r;
-	}
-	f->r2 = syy > 0 ? 1 - rss / syy : 1;
-	if (n > 2) {
-		double s2 = rss / (n - 2), sumx2 = 0;
-		for (int i = 0; i < n; i++)
-			sumx2 += log(x[i]) * log(x[i]);
-		f->slope_se = sqrt(s2 / sxx);
-		f->intercept_se = sqrt(s2 * sumx2 / (n * sxx));
-		f->t = dc_student_t_quantile(0.5 * (1 + conf), n - 2);
-		f->slope_lo = f->slope - f->t * f->slope_se;
-		f->slope_hi = f->slope + f->t * f->slope_se;
-	} else {
-		f->slope_se = f->intercept_se = f->t = f->slope_lo = f->slope_hi = NAN;
-	}
 	return DC_OK;
+}
+
+int dc_fit_loglog(int n, const double *x, const double *y, double conf, struct dc_fit *f,
+                  char *err)
+{
+	int rc = fit_args(n, x, y, conf, 0, err);
+	if (rc != DC_OK)
+		return rc;
+	double *lu = malloc(2 * (size_t)n * sizeof *lu);
+	if (!lu) {
+		snprintf(err, DC_ERRLEN, "out of memory for a fit of %d points", n);
+		return DC_ENOMEM;
+	}
+	double *lv = lu + n;
+	for (int i = 0; i < n; i++) {
+		lu[i] = log(x[i]);
+		lv[i] = log(y[i]);
+	}
+	rc = fit_line(n, lu, lv, conf, f, err);
+	free(lu);
+	if (rc == DC_OK) {
+		f->linear = 0;
+		f->prefactor = exp(f->intercept);
+	}
+	return rc;
+}
+
+int dc_fit_linear(int n, const double *x, const double *y, double conf, struct dc_fit *f,
+                  char *err)
+{
+	int rc = fit_args(n, x, y, conf, 1, err);
+	if (rc == DC_OK)
+		rc = fit_line(n, x, y, conf, f, err);
+	if (rc == DC_OK) {
+		f->linear = 1;
+		f->prefactor = f->intercept;
+	}
+	return rc;
 }

@@ -1016,6 +1016,93 @@ int dc_plot_profiles(const char *path, const struct dc_plot_state *st, int nstat
 	return fig_end(&f, err);
 }
 
+/* A fit's page: its axes with their labels and its title. */
+static void fit_page(struct fig *fg, const struct axis *xa, const struct axis *ya,
+                     const struct dc_plot_fit *f)
+{
+	fig_init(fg, 900, 760);
+	pladv(0);
+	plschr(0, 1.1);
+	plvpor(0.14, 0.95, 0.24, 0.90);
+	frame(xa, ya, f->xlabel, f->ylabel);
+	plschr(0, 1.0);
+	plmtex("t", 1.5, 0.5, 0.5, f->title);
+}
+
+/* dc_plot_fit's straight line: linear axes from x = 0, the intercept and
+ * its interval at x = 0. */
+static int plot_fit_linear(const char *path, const struct dc_plot_fit *f, char *err)
+{
+	struct fig fg;
+	double x1 = -INFINITY, y0 = f->intercept, y1 = f->intercept;
+	for (int i = 0; i < f->n; i++) {
+		x1 = fmax(x1, f->x[i]);
+		y0 = fmin(y0, f->y[i]);
+		y1 = fmax(y1, f->y[i]);
+	}
+	if (isfinite(f->intercept_lo)) {
+		y0 = fmin(y0, f->intercept_lo);
+		y1 = fmax(y1, f->intercept_hi);
+	}
+	double x0 = 0;
+	for (int i = 0; i < f->n; i++)
+		x0 = fmin(x0, f->x[i]);
+	double mx = 0.06 * (x1 - x0 > 0 ? x1 - x0 : 1), my = 0.08 * (y1 - y0 > 0 ? y1 - y0 : 1);
+	struct axis xa = { x0 - mx, x1 + mx, 0 }, ya = { y0 - my, y1 + my, 0 };
+	PLFLT *lx = malloc(2 * (size_t)f->n * sizeof *lx);
+	if (!lx) {
+		snprintf(err, DC_ERRLEN, "out of memory drawing %.300s", path);
+		return DC_ENOMEM;
+	}
+	for (int i = 0; i < f->n; i++) {
+		lx[i] = f->x[i];
+		lx[f->n + i] = f->y[i];
+	}
+	int rc = fig_begin(&fg, path, err);
+	if (rc != DC_OK) {
+		free(lx);
+		return rc;
+	}
+	if (setjmp(fg.jump)) {
+		free(lx);
+		return fig_fail(&fg, err);
+	}
+	fit_page(&fg, &xa, &ya, f);
+	PLFLT fx[2] = { 0, xa.hi }, fy[2] = { f->intercept, f->intercept + f->slope * xa.hi };
+	plcol0(2);
+	plwidth(2);
+	plline(2, fx, fy);
+	plwidth(1);
+	char text[3][160];
+	snprintf(text[0], sizeof text[0], "\xe2\x97\x8f points (n = %d)", f->n);
+	snprintf(text[1], sizeof text[1], "\xe2\x80\x94 fit: y = %.4g %+.4g x", f->intercept, f->slope);
+	if (isfinite(f->intercept_lo)) {
+		PLFLT bx[2] = { 0, 0 }, by[2] = { f->intercept_lo, f->intercept_hi };
+		plline(2, bx, by);
+		snprintf(text[2], sizeof text[2], "\xc3\x97 at x = 0: %.4g \xc2\xb1 %.2g (%.0f %% CI; slope "
+		         "%.3g \xc2\xb1 %.2g)", f->intercept, 0.5 * (f->intercept_hi - f->intercept_lo),
+		         100 * f->conf, f->slope, 0.5 * (f->slope_hi - f->slope_lo));
+	} else {
+		snprintf(text[2], sizeof text[2], "\xc3\x97 at x = 0: %.4g (no CI from 2 points)",
+		         f->intercept);
+	}
+	PLFLT px = 0, py = f->intercept;
+	plssym(0, 2.0);
+	plpoin(1, &px, &py, 5);
+	plcol0(3);
+	plssym(0, 1.6);
+	plpoin(f->n, lx, lx + f->n, 17);
+	plschr(0, 1.0);
+	plcol0(3);
+	plmtex("b", 5.2, 0.0, 0.0, text[0]);
+	plcol0(2);
+	plmtex("b", 6.7, 0.0, 0.0, text[1]);
+	plmtex("b", 8.2, 0.0, 0.0, text[2]);
+	plcol0(1);
+	free(lx);
+	return fig_end(&fg, err);
+}
+
 int dc_plot_fit(const char *path, const struct dc_plot_fit *f, char *err)
 {
 	struct fig fg;
@@ -1023,6 +1110,8 @@ int dc_plot_fit(const char *path, const struct dc_plot_fit *f, char *err)
 		snprintf(err, DC_ERRLEN, "cannot draw %.300s: no point to show", path);
 		return DC_EINVAL;
 	}
+	if (f->linear)
+		return plot_fit_linear(path, f, err);
 	PLFLT *lx = malloc((size_t)f->n * sizeof *lx), *ly = malloc((size_t)f->n * sizeof *ly);
 	if (!lx || !ly) {
 		free(lx);
@@ -1055,13 +1144,7 @@ int dc_plot_fit(const char *path, const struct dc_plot_fit *f, char *err)
 		free(ly);
 		return fig_fail(&fg, err);
 	}
-	fig_init(&fg, 900, 760);
-	pladv(0);
-	plschr(0, 1.1);
-	plvpor(0.14, 0.95, 0.24, 0.90);
-	frame(&xa, &ya, f->xlabel, f->ylabel);
-	plschr(0, 1.0);
-	plmtex("t", 1.5, 0.5, 0.5, f->title);
+	fit_page(&fg, &xa, &ya, f);
 	/* the fit: log10 y = log10(e) intercept + slope log10 x */
 	PLFLT fx[2] = { xa.lo, xa.hi };
 	PLFLT fy[2] = { f->intercept / log(10.0) + f->slope * xa.lo,

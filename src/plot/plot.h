@@ -90,15 +90,20 @@ int dc_plot_profiles(const char *path, const struct dc_plot_state *st, int nstat
  * > 0), the fitted line y = e^intercept x^slope, the slope with its
  * confidence interval in the legend (below the axes), and (expected
  * finite) the expected slope as a dashed line through the points' centre
- * (in logs). */
+ * (in logs).  linear: the straight line y = intercept + slope x on linear
+ * axes that reach x = 0, the intercept (the extrapolation) marked there
+ * with its interval. */
 struct dc_plot_fit {
 	const char *title, *xlabel, *ylabel;   /* labels with units */
 	int n;
 	const double *x, *y;
-	double slope, intercept;      /* of ln y = intercept + slope ln x */
+	double slope, intercept;      /* of ln y = intercept + slope ln x (linear: of y, x) */
 	double slope_lo, slope_hi;    /* NAN: no interval (two points) */
 	double conf;                  /* e.g. 0.95 */
 	double expected;              /* NAN: none */
+	int linear;                   /* 1: y = intercept + slope x on linear axes from x = 0,
+	                                 the intercept's interval drawn there */
+	double intercept_lo, intercept_hi;   /* linear: NAN: no interval */
 };
 int dc_plot_fit(const char *path, const struct dc_plot_fit *f, char *err);
 

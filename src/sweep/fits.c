@@ -88,7 +88,7 @@ static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, 
 		vars[t->ncol] = dc_fit_nu;
 		vars[t->ncol + 1] = dc_fit_theta_dcone;
 		double x = dc_expr_eval(ex, vars), y = dc_expr_eval(ey, vars);
-		if (!(x > 0 && y > 0 && isfinite(x) && isfinite(y))) {
+		if (!(isfinite(x) && isfinite(y) && (rel->linear || (x > 0 && y > 0)))) {
 			r->dropped++;
 			continue;
 		}
@@ -118,13 +118,15 @@ static int fit_one(const struct dc_csv_table *t, const struct dc_relation *rel, 
 	if (r->why[0]) {
 		/* said above */
 	} else if (r->n < 3) {
-		snprintf(r->why, sizeof r->why, "%d %srow(s) with x = %.60s > 0 and y = %.60s > 0 "
+		snprintf(r->why, sizeof r->why, "%d %srow(s) with x = %.60s%s and y = %.60s%s "
 		         "(%d left out): a fit with a confidence interval needs 3", r->n,
-		         rel->per_point ? "" : "done ", rel->x, rel->y, r->dropped);
+		         rel->per_point ? "" : "done ", rel->x, rel->linear ? " finite" : " > 0", rel->y,
+		         rel->linear ? " finite" : " > 0", r->dropped);
 	} else if (distinct < 2) {
 		snprintf(r->why, sizeof r->why, "x = %.60s takes one value (%.6g) over the %d rows",
 		         rel->x, r->x[0], r->n);
-	} else if (dc_fit_loglog(r->n, r->x, r->y, conf, &r->fit, msg) != DC_OK) {
+	} else if ((rel->linear ? dc_fit_linear : dc_fit_loglog)(r->n, r->x, r->y, conf, &r->fit,
+	                                                          msg) != DC_OK) {
 		snprintf(r->why, sizeof r->why, "%s", msg);
 	} else {
 		r->ok = 1;
@@ -168,6 +170,7 @@ static int write_json(const char *path, const char *source, int nrow, double con
 		                       : cJSON_AddNullToObject(j, "point") != NULL) &&
 		     cJSON_AddStringToObject(j, "description", r->rel.doc ? r->rel.doc : "") &&
 		     cJSON_AddStringToObject(j, "x", r->rel.x) && cJSON_AddStringToObject(j, "y", r->rel.y) &&
+		     cJSON_AddStringToObject(j, "model", r->rel.linear ? "linear" : "loglog") &&
 		     dc_json_add_num(j, "expected_slope", r->rel.expected) &&
 		     cJSON_AddStringToObject(j, "held", r->rel.held ? r->rel.held : "") &&
 		     cJSON_AddNumberToObject(j, "n", r->n) && cJSON_AddNumberToObject(j, "left_out", r->dropped);
@@ -180,6 +183,7 @@ static int write_json(const char *path, const char *source, int nrow, double con
 			{ "slope", f->slope }, { "slope_se", f->slope_se }, { "t", f->t },
 			{ "slope_lo", f->slope_lo }, { "slope_hi", f->slope_hi },
 			{ "intercept", f->intercept }, { "intercept_se", f->intercept_se },
+			{ "intercept_lo", f->intercept_lo }, { "intercept_hi", f->intercept_hi },
 			{ "prefactor", f->prefactor }, { "r2", f->r2 },
 		};
 		for (size_t m = 0; ok && m < sizeof num / sizeof num[0]; m++)
@@ -351,7 +355,8 @@ int dc_sweep_fit(const char *dir, const struct dc_relation *rel, int nrel, doubl
 			                          rk->ylabel ? rk->ylabel : rk->y, res[k].n, res[k].x, res[k].y,
 			                          res[k].fit.slope, res[k].fit.intercept,
 			                          res[k].fit.slope_lo, res[k].fit.slope_hi, conf,
-			                          rk->expected };
+			                          rk->expected, rk->linear, res[k].fit.intercept_lo,
+			                          res[k].fit.intercept_hi };
 			if (rc == DC_OK)
 				rc = dc_plot_fit(path, &pf, err);
 			if (rc == DC_OK)

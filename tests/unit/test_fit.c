@@ -171,6 +171,67 @@ static void test_fit_errors(void **state)
 	assert_int_equal(dc_fit_loglog(3, x, x, 1.5, &f, err), DC_EINVAL);
 }
 
+/* The straight line y = a + b x: exact on points of a line (also with
+ * negative x and y, which a log-log fit refuses), and on noisy points the
+ * intercept's interval that of the textbook covariance s^2 (X'X)^-1:
+ * Var a = s^2 sum x^2 / (n Sxx). */
+static void test_linear(void **state)
+{
+	(void)state;
+	struct tu_rng rng;
+	char err[DC_ERRLEN];
+	struct dc_fit f;
+	double x[12], y[12];
+	for (int i = 0; i < 6; i++) {
+		x[i] = -0.5 + 0.3 * i;
+		y[i] = 1.21 - 0.8 * x[i];
+	}
+	assert_int_equal(dc_fit_linear(6, x, y, 0.95, &f, err), DC_OK);
+	assert_true(f.linear);
+	assert_close(f.intercept, 1.21, 16 * TU_EPS, "exact intercept");
+	assert_close(f.slope, -0.8, 16 * TU_EPS, "exact slope");
+	assert_true(f.intercept_hi - f.intercept_lo < 1e-13);
+	assert_close(f.prefactor, f.intercept, 0, "a straight line's prefactor is its intercept");
+	tu_rng_seed(&rng, 20261222);
+	const int n = 12;
+	double s1 = 0, sx = 0, sxx = 0, sy = 0, sxy = 0;
+	for (int i = 0; i < n; i++) {
+		x[i] = 0.1 + 0.07 * i;
+		y[i] = 0.9 + 2.0 * x[i] + 0.05 * tu_rng_range(&rng, -1, 1);
+		s1 += 1;
+		sx += x[i];
+		sxx += x[i] * x[i];
+		sy += y[i];
+		sxy += x[i] * y[i];
+	}
+	double det = s1 * sxx - sx * sx, a = (sy * sxx - sx * sxy) / det, rss = 0;
+	double b = (s1 * sxy - sx * sy) / det;
+	for (int i = 0; i < n; i++)
+		rss += (y[i] - a - b * x[i]) * (y[i] - a - b * x[i]);
+	/* (M^-1)_{aa} = sum x^2 / det; t_{0.975,10} from the table */
+	double half = 2.2281388519862747 * sqrt(rss / (n - 2) * sxx / det);
+	assert_int_equal(dc_fit_linear(n, x, y, 0.95, &f, err), DC_OK);
+	assert_close(f.intercept, a, 1e-12, "noisy intercept");
+	assert_close(f.slope, b, 1e-12, "noisy slope");
+	assert_close(f.intercept_lo, a - half, 1e-9, "intercept interval, low end");
+	assert_close(f.intercept_hi, a + half, 1e-9, "intercept interval, high end");
+	assert_true(half > 1e-3);   /* the noise is real */
+	/* the log-log fit gives its intercept (ln C) an interval too */
+	for (int i = 0; i < n; i++)
+		y[i] = exp(y[i]);
+	assert_int_equal(dc_fit_loglog(n, x, y, 0.95, &f, err), DC_OK);
+	assert_false(f.linear);
+	assert_true(f.intercept_lo < f.intercept && f.intercept < f.intercept_hi);
+	/* errors: a non-finite point, one x */
+	x[3] = NAN;
+	assert_int_equal(dc_fit_linear(n, x, y, 0.95, &f, err), DC_EINVAL);
+	assert_non_null(strstr(err, "point 3"));
+	for (int i = 0; i < n; i++)
+		x[i] = 2;
+	assert_int_equal(dc_fit_linear(n, x, y, 0.95, &f, err), DC_EINVAL);
+	assert_non_null(strstr(err, "one x"));
+}
+
 /* ---- expressions --------------------------------------------------------------------- */
 
 static int names(void *ctx, const char *name)
@@ -338,8 +399,8 @@ static void test_sweep_fit(void **state)
 
 	/* a relation of one's own, and one naming no column */
 	struct dc_relation mine[2] = {
-		{ "nw", "R_r", "n_w", NAN, "", "", 0, NULL, NULL },
-		{ "bad", "R_q", "F_c", NAN, "", "", 0, NULL, NULL },
+		{ "nw", "R_r", "n_w", NAN, "", "", 0, NULL, NULL, 0 },
+		{ "bad", "R_q", "F_c", NAN, "", "", 0, NULL, NULL, 0 },
 	};
 	assert_int_equal(dc_sweep_fit(dir, mine, 1, 0.9, 0, &res, &nres, err), DC_OK);
 	assert_int_equal(nres, 1);
@@ -349,6 +410,31 @@ static void test_sweep_fit(void **state)
 	assert_int_equal(dc_sweep_fit(dir, mine + 1, 1, 0.95, 0, &res, &nres, err), DC_EINVAL);
 	assert_non_null(strstr(err, "unknown name 'R_q'"));
 	assert_non_null(strstr(err, "bad"));
+
+	/* a straight line through x and y of either sign (F_c (R_r - R_c)^2 - 1
+	 * = -0.5 at every row, x = R_r - 30 from -10 to 12.6): slope 0, the
+	 * value at x = 0 -0.5, in fits.json with its model, and its figure */
+	const struct dc_relation line_rel = { "line", "R_r - 30", "F_c*(R_r - R_c)^2 - 1", NAN, "", "",
+	                                      0, NULL, NULL, 1 };
+	assert_int_equal(dc_sweep_fit(dir, &line_rel, 1, 0.95, 1, &res, &nres, err), DC_OK);
+	assert_int_equal(nres, 1);
+	assert_true(res[0].ok);
+	assert_int_equal(res[0].n, 5);
+	assert_close(res[0].fit.intercept, -0.5, 64 * TU_EPS, "the line's value at x = 0");
+	assert_true(fabs(res[0].fit.slope) < 64 * TU_EPS);
+	dc_fit_results_free(res, nres);
+	text = tu_file_read(tu_path(path, dir, "fits.json"), NULL);
+	j = cJSON_Parse(text);
+	const cJSON *lf = cJSON_GetArrayItem(cJSON_GetObjectItemCaseSensitive(j, "fits"), 0);
+	assert_string_equal(cJSON_GetObjectItemCaseSensitive(lf, "model")->valuestring, "linear");
+	assert_non_null(cJSON_GetObjectItemCaseSensitive(lf, "intercept_lo"));
+	assert_string_equal(cJSON_GetObjectItemCaseSensitive(lf, "figure")->valuestring,
+	                    "fits/line.png");
+	cJSON_Delete(j);
+	free(text);
+	struct stat st;
+	assert_int_equal(stat(tu_path(path, dir, "fits/line.png"), &st), 0);
+	assert_true(st.st_size > 1000);
 }
 
 /* Per-point fits: each done point's steps.csv, theta_c = c eps^b on the rows
@@ -409,7 +495,7 @@ static void test_per_point_fit(void **state)
 	assert_string_equal(res[1].table, "p0002/steps.csv");
 	dc_fit_results_free(res, nres);
 
-	const struct dc_relation bad = { "bad", "eps", "F_c", NAN, "", "", 1, NULL, NULL };
+	const struct dc_relation bad = { "bad", "eps", "F_c", NAN, "", "", 1, NULL, NULL, 0 };
 	assert_int_equal(dc_sweep_fit(dir, &bad, 1, 0.95, 0, &res, &nres, err), DC_EINVAL);
 	assert_non_null(strstr(err, "unknown name 'F_c'"));
 	assert_non_null(strstr(err, "p0000/steps.csv"));
@@ -429,6 +515,7 @@ int main(void)
 		cmocka_unit_test(test_exact_power_law),
 		cmocka_unit_test(test_noisy),
 		cmocka_unit_test(test_fit_errors),
+		cmocka_unit_test(test_linear),
 		cmocka_unit_test(test_expressions),
 		cmocka_unit_test_setup_teardown(test_sweep_fit, setup, tu_tmpdir_teardown),
 		cmocka_unit_test_setup_teardown(test_per_point_fit, setup, tu_tmpdir_teardown),
