@@ -27,17 +27,25 @@ double dc_student_t_quantile(double p, double dof);
 
 struct dc_fit {
 	int n;                    /* points fitted */
-	double slope, intercept;  /* b, a (of ln y = a + b ln x) */
+	int linear;               /* 0: ln y = a + b ln x (dc_fit_loglog); 1: y = a + b x */
+	double slope, intercept;  /* b, a */
 	double slope_se, intercept_se;
 	double t;                 /* t_{(1+conf)/2, n-2}; NAN for n = 2 */
 	double slope_lo, slope_hi;  /* the confidence interval; NAN for n = 2 */
-	double r2;                /* coefficient of determination of the log-log fit */
-	double prefactor;         /* e^a */
+	double intercept_lo, intercept_hi;  /* a's (linear: the value at x = 0); NAN for n = 2 */
+	double r2;                /* coefficient of determination of the fit */
+	double prefactor;         /* e^a (log-log), a (linear) */
 };
 
 /* Fits y = C x^b to n >= 2 points with x, y > 0 and finite (DC_EINVAL
  * otherwise, or when the x are all equal).  conf in (0, 1), e.g. 0.95. */
 int dc_fit_loglog(int n, const double *x, const double *y, double conf, struct dc_fit *f,
+                  char *err);
+/* Fits the straight line y = a + b x to n >= 2 finite points (DC_EINVAL
+ * otherwise, or when the x are all equal): a is the line's value at x = 0,
+ * the extrapolation an intercept's interval quantifies (the thickness
+ * h -> 0 of a series in (h/R_r)^(1/3), say). */
+int dc_fit_linear(int n, const double *x, const double *y, double conf, struct dc_fit *f,
                   char *err);
 
 /* ---- expressions -----------------------------------------------------------------
@@ -69,6 +77,8 @@ struct dc_relation {
 	const char *doc;
 	int per_point;
 	const char *xlabel, *ylabel;   /* the axes of its figure, with units (PLplot text) */
+	int linear;               /* 1: fit the straight line y = a + b x (dc_fit_linear),
+	                             its intercept the extrapolation to x = 0; 0: y = C x^b */
 };
 /* The table; *n gets its length. */
 const struct dc_relation *dc_relations(int *n);
