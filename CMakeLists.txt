@@ -225,7 +225,7 @@ foreach(group unit physics regression)
     get_filename_component(name ${t} NAME_WE)
     add_executable(${name} ${t} ${DCONE_TEST_SUPPORT})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support
-                               ${PROJECT_SOURCE_DIR}/src)
+                               ${PROJECT_SOURCE_DIR}/src ${CHOLMOD_INCLUDE_DIR})
     target_compile_options(${name} PRIVATE ${DCONE_WARN} -Wno-missing-prototypes)
     target_link_libraries(${name} PRIVATE dcone PkgConfig::CMOCKA)
     add_test(NAME ${group}/${name} COMMAND ${name})

@@ -91,6 +91,24 @@ struct dc_step {
 	int factorizations_bisect;
 	double t_bisect_wall;  /* [s] */
 	struct dc_newton_times t;  /* Newton: the step's time by phase */
+	/* protocol = continuation (else 0; steps.csv has them for it alone): */
+	double s;              /* arclength of the point along the path [mm]
+	                          (docs/model.md, "Continuation") */
+	double dd_ds;          /* the tangent's load component t_d = dd/ds */
+	int branch;            /* the branch: 0 from the flat sheet, one more
+	                          after each switch */
+	int n_neg;             /* negative eigenvalues of the Hessian (0: stable) */
+	int point;             /* enum dc_cont_point: what the row is */
+};
+
+/* What a row of protocol = continuation is. */
+enum dc_cont_point {
+	DC_CONT_REGULAR = 0,   /* a point of the branch */
+	DC_CONT_FOLD,          /* a fold located (|dd/ds| < cont_fold_tol) */
+	DC_CONT_BIFURCATION,   /* the inertia changed without a fold: located
+	                          where the eigenvalue nearest zero is */
+	DC_CONT_JUMP           /* the stable equilibrium reached from a fold of
+	                          the stable path: the start of a new branch */
 };
 
 struct dc_experiment;

@@ -35,10 +35,12 @@ enum dc_predictor { DC_PREDICTOR_GUARDED = 0, DC_PREDICTOR_SECANT = 1 };
 enum dc_on_fail { DC_ON_FAIL_CONTINUE = 0, DC_ON_FAIL_STOP = 1 };
 /* quasistatic: each row relaxed to equilibrium (the solver); damped: the
  * authors' damped molecular dynamics (src/solve/damped.c), each row the
- * state when the clamp, moving at pull_speed, reaches that row's d. */
+ * state when the clamp, moving at pull_speed, reaches that row's d;
+ * continuation: each row a point of the equilibrium branch followed in
+ * arclength (src/protocol/continuation.c), stable or not. */
 /* The supports (src/support/registry.c lists their implementations). */
 enum dc_support_kind { DC_SUPPORT_CLAMP = 0, DC_SUPPORT_PIN = 1, DC_SUPPORT_INDENT = 2 };
-enum dc_protocol { DC_PROTOCOL_QUASISTATIC = 0, DC_PROTOCOL_DAMPED = 1 };
+enum dc_protocol { DC_PROTOCOL_QUASISTATIC = 0, DC_PROTOCOL_DAMPED = 1, DC_PROTOCOL_CONTINUATION = 2 };
 /* The ring's contact law (terms/forces.h). */
 enum dc_contact_law { DC_CONTACT_HOOKE = 0, DC_CONTACT_HERTZ = 1 };
 /* The cones' angles (dc_ring_gap_profile, dcone/analysis.h). */

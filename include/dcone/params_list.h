@@ -78,7 +78,8 @@ X(DOUBLE, eps_max, "-", "1", POSITIVE, NULL,
 X(INT, steps, "-", "200", INT_POS, NULL,
   "load steps from eps = 0 to eps_max")
 X(ENUM, protocol, "-", "quasistatic", NAME, protocol_names,
-  "quasistatic (each step relaxed) or damped (damped MD, clamp at pull_speed)")
+  "quasistatic (each step relaxed), damped (damped MD, clamp at pull_speed) or "
+  "continuation (pseudo-arclength along the equilibrium branch, through its folds)")
 /* damped dynamics (protocol = damped), in the units mm, g, ms of the LAMMPS
  * deck (forces N, energies mJ) */
 X(DOUBLE, md_mass, "g", "auto", POSITIVE, NULL,
@@ -93,6 +94,22 @@ X(DOUBLE, hold_at_eps, "-", "auto", POSITIVE, NULL,
   "damped: the clamp stops at the first step with eps >= this, for hold_time")
 X(DOUBLE, hold_time, "ms", "0", NONNEG, NULL,
   "damped: time the clamp is held still (0: no hold); one more row at its end")
+/* pseudo-arclength continuation (protocol = continuation; docs/model.md,
+ * "Continuation") */
+X(DOUBLE, cont_ds, "mm", "0", NONNEG, NULL,
+  "continuation: first arclength step (0: the load step eps_max (R_r - R_c) / steps)")
+X(DOUBLE, cont_ds_max, "mm", "0", NONNEG, NULL,
+  "continuation: largest arclength step (0: the smaller of 4 load steps and q0)")
+X(DOUBLE, cont_ds_min, "mm", "0", NONNEG, NULL,
+  "continuation: smallest arclength step; a point not found above it ends the run "
+  "(0: 1e-6 load steps)")
+X(DOUBLE, cont_fold_tol, "-", "1e-4", POSITIVE, NULL,
+  "continuation: a fold is located where |dd/ds| is below this")
+X(DOUBLE, cont_unstable_extent, "mm", "0", NONNEG, NULL,
+  "continuation: arclength followed along the unstable branch past a fold of the "
+  "stable path before the jump to the stable branch (0: 10 load steps)")
+X(INT, cont_points, "-", "2000", INT_POS, NULL,
+  "continuation: the most points (rows) the run computes before eps_max")
 /* solver */
 X(ENUM, solver, "-", "newton", NAME, solver_names,
   "minimizer: newton (sparse Cholesky) or fire")

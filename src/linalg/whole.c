@@ -1,4 +1,5 @@
 /* The whole-matrix CHOLMOD factorization (whole.h). */
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -17,10 +18,19 @@ void dc_whole_free(struct dc_whole *h)
 	cholmod_finish(&h->cm);
 }
 
-int dc_whole_init(struct dc_whole *h, const struct dc_csc *A, char *err)
+/* dc_whole_init, and with ldl the simplicial LDL' of dc_whole_init_ldl. */
+static int init(struct dc_whole *h, const struct dc_csc *A, int ldl, char *err)
 {
+	memset(h, 0, sizeof *h);
 	cholmod_start(&h->cm);
 	dc_cholmod_settings(&h->cm);
+	if (ldl) {
+		/* LDL' (not LL') and simplicial (a supernodal factor is LL' only):
+		 * it goes on through negative pivots, which it counts */
+		h->cm.supernodal = CHOLMOD_SIMPLICIAL;
+		h->cm.final_ll = 0;
+		h->cm.quick_return_if_not_posdef = 0;
+	}
 	h->A = cholmod_allocate_sparse((size_t)A->ncol, (size_t)A->ncol, (size_t)A->nnz,
 	                               1, 1, 1, CHOLMOD_REAL, &h->cm);
 	if (!h->A) {
@@ -46,6 +56,36 @@ int dc_whole_init(struct dc_whole *h, const struct dc_csc *A, char *err)
 		return DC_ESOLVER;
 	}
 	return DC_OK;
+}
+
+int dc_whole_init(struct dc_whole *h, const struct dc_csc *A, char *err)
+{
+	return init(h, A, 0, err);
+}
+
+int dc_whole_init_ldl(struct dc_whole *h, const struct dc_csc *A, char *err)
+{
+	return init(h, A, 1, err);
+}
+
+long dc_whole_factor_ldl(struct dc_whole *h, const struct dc_csc *A)
+{
+	memcpy(h->A->x, A->val, (size_t)A->nnz * sizeof(double));
+	int ok = cholmod_factorize(h->A, h->L, &h->cm);
+	if (!ok || h->cm.status != CHOLMOD_OK || h->L->minor != h->L->n || h->L->is_ll ||
+	    h->L->is_super)
+		return -1;
+	/* Sylvester's law of inertia: A = L D L' has as many negative
+	 * eigenvalues as D has negative entries (the first of each column) */
+	const int *Lp = h->L->p;
+	const double *Lx = h->L->x;
+	long neg = 0;
+	for (size_t j = 0; j < h->L->n; j++) {
+		if (!isfinite(Lx[Lp[j]]) || Lx[Lp[j]] == 0.0)
+			return -1;
+		neg += Lx[Lp[j]] < 0.0;
+	}
+	return neg;
 }
 
 int dc_whole_factor(struct dc_whole *h, const struct dc_csc *A, double lam)

@@ -20,6 +20,18 @@ struct dc_whole {
 int dc_whole_init(struct dc_whole *h, const struct dc_csc *A, char *err);
 void dc_whole_free(struct dc_whole *h);
 
+/* The same for an indefinite A: its analysis for CHOLMOD's simplicial LDL'
+ * factorization, which dc_whole_factor_ldl then uses (dc_whole_factor
+ * must not be called on it). */
+int dc_whole_init_ldl(struct dc_whole *h, const struct dc_csc *A, char *err);
+
+/* Factorizes A->val = L D L' (no shift, no pivoting beyond the fill-
+ * reducing order) and returns its inertia, the number of negative entries
+ * of D (Sylvester's law: of negative eigenvalues of A), or -1 where a
+ * pivot is zero or not finite, or CHOLMOD failed.  dc_whole_solve then
+ * solves with it. */
+long dc_whole_factor_ldl(struct dc_whole *h, const struct dc_csc *A);
+
 /* Factorizes A->val + lam I on the calling thread (the caller brackets it
  * with dc_par_serial_begin/end or runs it in a pair's thread).  1: positive
  * definite, 0: not (h->L->minor is then the first column whose pivot was

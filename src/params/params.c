@@ -19,7 +19,7 @@ static const char *const law_names[] = { "hooke", "hertz", NULL };
 static const char *const solver_names[] = { "newton", "fire", NULL };
 static const char *const on_fail_names[] = { "continue", "stop", NULL };
 static const char *const support_names[] = { "clamp", "pin", "indent", NULL };
-static const char *const protocol_names[] = { "quasistatic", "damped", NULL };
+static const char *const protocol_names[] = { "quasistatic", "damped", "continuation", NULL };
 static const char *const predictor_names[] = { "guarded", "secant", NULL };
 static const char *const cone_angle_names[] = { "ring", "sheet", NULL };
 static const char *const off_on_names[] = { "off", "on", NULL };
@@ -30,7 +30,8 @@ _Static_assert(DC_SOLVER_NEWTON == 0 && DC_SOLVER_FIRE == 1, "solver_names order
 _Static_assert(DC_ON_FAIL_CONTINUE == 0 && DC_ON_FAIL_STOP == 1, "on_fail_names order");
 _Static_assert(DC_SUPPORT_CLAMP == 0 && DC_SUPPORT_PIN == 1 && DC_SUPPORT_INDENT == 2,
                "support_names order");
-_Static_assert(DC_PROTOCOL_QUASISTATIC == 0 && DC_PROTOCOL_DAMPED == 1, "protocol_names order");
+_Static_assert(DC_PROTOCOL_QUASISTATIC == 0 && DC_PROTOCOL_DAMPED == 1 &&
+               DC_PROTOCOL_CONTINUATION == 2, "protocol_names order");
 _Static_assert(DC_PREDICTOR_GUARDED == 0 && DC_PREDICTOR_SECANT == 1, "predictor_names order");
 _Static_assert(DC_CONE_ANGLE_RING == 0 && DC_CONE_ANGLE_SHEET == 1, "cone_angle_names order");
 
@@ -761,7 +762,9 @@ int dc_params_fingerprinted(int i)
  * before the key existed (which had that default's behaviour) still resumes,
  * and a new key at its default changes no existing fingerprint. */
 static const char *const late_keys[] = { "support", "self_contact", "self_radius", "indenter_radius",
-                                         "indenter_k", NULL };
+                                         "indenter_k", "cont_ds", "cont_ds_max", "cont_ds_min",
+                                         "cont_fold_tol", "cont_unstable_extent", "cont_points",
+                                         NULL };
 
 static int late_key(const char *key)
 {

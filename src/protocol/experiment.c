@@ -121,6 +121,9 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 	int rc = ex->ops->next(ex->proto, k, st, err);
 	if (rc == DC_OK)
 		ex->next = k + 1;
+	/* a protocol whose path ended before its last row: the run is done */
+	if (rc == DC_OK && ex->ops->done && ex->ops->done(ex->proto))
+		ex->next = last + 1;
 	st->self_close = st->self_cross = -1;   /* the run directory checks */
 	return rc;
 }

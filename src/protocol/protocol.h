@@ -46,6 +46,9 @@ struct dc_protocol_ops {
 	int (*set_state)(void *state, const struct dc_exp_state *s, char *err);
 	/* The Newton workspace, NULL: none. */
 	const struct dc_newton *(*newton)(const void *state);
+	/* 1 when the run ends before its last row (continuation: the path
+	 * has reached eps_max); NULL: never. */
+	int (*done)(const void *state);
 };
 
 /* The protocol called name, or NULL with a message naming the known ones. */

@@ -10,7 +10,8 @@
  * (src/protocol/NAME.c); the parameter `protocol` names it. */
 #define DC_PROTOCOLS(X) \
 	X(quasistatic)  \
-	X(damped)
+	X(damped)       \
+	X(continuation)
 
 #define DECLARE(name) extern const struct dc_protocol_ops dc_protocol_##name;
 #define LIST(name) &dc_protocol_##name,

@@ -16,6 +16,9 @@ int dc_experiment_hold_step(const struct dc_params *p)
 
 int dc_experiment_last_step(const struct dc_params *p)
 {
+	/* continuation: as many rows as its points, at most cont_points */
+	if (p->protocol == DC_PROTOCOL_CONTINUATION)
+		return p->cont_points;
 	return p->steps + (dc_experiment_hold_step(p) >= 0);
 }
 

@@ -78,6 +78,7 @@ struct dc_rundir {
 	char fingerprint[DC_PARAMS_FINGERPRINT_LEN];
 	struct dc_experiment *ex;
 	struct dc_step *rows;    /* last step + 1 */
+	double *cont_col;        /* protocol = continuation: its columns (cont_columns) */
 	int nrows;
 	int first_step;          /* first step of this session */
 	struct dc_log *log;
@@ -409,15 +410,44 @@ static int write_checkpoint(struct dc_rundir *r, const struct dc_exp_state *es, 
 	return rc;
 }
 
+/* The columns of protocol = continuation alone (docs/output.md), after the
+ * observables': each row's arclength, dd/ds, branch, negative eigenvalues
+ * and kind of point (enum dc_cont_point), from r->rows into r->cont_col. */
+enum { NCONT_COL = 5 };
+static int cont_columns(struct dc_rundir *r, struct dc_column *col, char *err)
+{
+	static const char *const names[NCONT_COL] = { "s", "dd_ds", "branch", "n_neg", "point" };
+	const size_t rows = (size_t)dc_experiment_last_step(&r->p) + 1;
+	if (!r->cont_col && !(r->cont_col = malloc(NCONT_COL * rows * sizeof *r->cont_col))) {
+		snprintf(err, DC_ERRLEN, "out of memory for the continuation's columns");
+		return DC_ENOMEM;
+	}
+	for (int k = 0; k < r->nrows; k++) {
+		const struct dc_step *q = &r->rows[k];
+		const double v[NCONT_COL] = { q->s, q->dd_ds, q->branch, q->n_neg, q->point };
+		for (int c = 0; c < NCONT_COL; c++)
+			r->cont_col[c * rows + (size_t)k] = v[c];
+	}
+	for (int c = 0; c < NCONT_COL; c++)
+		col[c] = (struct dc_column){ names[c], r->cont_col + c * rows };
+	return DC_OK;
+}
+
 static int write_step(struct dc_rundir *r, const struct dc_step *st, char *err)
 {
 	const struct dc_params *p = &r->p;
 	struct dc_exp_state es;
 	int rc;
 
-	struct dc_column extra[DC_OBS_NCOL];
+	struct dc_column extra[DC_OBS_NCOL + NCONT_COL];
 	dc_obs_out_columns(&r->obs, extra);
-	rc = dc_steps_csv_write(r->path[RF_STEPS], r->rows, r->nrows, extra, DC_OBS_NCOL, err);
+	int nextra = DC_OBS_NCOL;
+	if (p->protocol == DC_PROTOCOL_CONTINUATION) {
+		if ((rc = cont_columns(r, extra + nextra, err)) != DC_OK)
+			return rc;
+		nextra += NCONT_COL;
+	}
+	rc = dc_steps_csv_write(r->path[RF_STEPS], r->rows, r->nrows, extra, nextra, err);
 	if (rc == DC_OK)
 		rc = dc_obs_out_write_tables(&r->obs, r->dir, r->rows, r->nrows, &r->pv_run, NULL,
 		                             err);
@@ -908,6 +938,7 @@ static void rundir_free(struct dc_rundir *r)
 		return;
 	dc_experiment_destroy(r->ex);
 	free(r->rows);
+	free(r->cont_col);
 	free(r->term_col);
 	free(r->tri);
 	free(r->x_last);

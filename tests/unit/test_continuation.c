@@ -1,0 +1,336 @@
+/* Pseudo-arclength continuation (src/protocol/continuation.c) and its
+ * linear algebra (src/linalg/bordered.h, whole.h's LDL').
+ *
+ * - The bordered solve (two solves with one LDL' factor of an indefinite
+ *   H) against LAPACK's dense LU (dgesv) of the whole bordered matrix M:
+ *   both leave residuals at round-off, |M z + r|_inf <= 1e3 n eps
+ *   (|M|_inf |z|_inf + |r|_inf), so they differ by at most |M^-1|_inf
+ *   times the sum of their residuals.
+ * - The inertia of the LDL' factor (its negative pivots, Sylvester's law)
+ *   equals the number of negative eigenvalues from LAPACK's dsyev, for
+ *   shifts half-way between consecutive eigenvalues; inverse iteration
+ *   with the factor gives the eigenvalue nearest zero to round-off when
+ *   the shift puts one 1e-3 of the gap from zero (the iterate's error
+ *   shrinks by 1e-3 an iteration).
+ * - On the small sheet pulled through the ring (smallcase.h) to
+ *   eps 0.135, past the first snap of the load-stepped run: every row an
+ *   equilibrium (residual < ftol); a fold located where the branch turns
+ *   smoothly, |dd/ds| < cont_fold_tol, the number of negative eigenvalues
+ *   of the rows either side of it differing by one; and the stable
+ *   branch reached from the first fold of the stable path (the jump row)
+ *   is the one the quasi-static run reaches at the same load: their
+ *   positions within (|g_c|_2 + |g_q|_2) / lambda_min, the distance of
+ *   two points with these forces from one minimum whose Hessian's
+ *   smallest eigenvalue is lambda_min (a certified lower bound there). */
+#include <float.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "dcone/dcone.h"
+#include "dcone/experiment.h"
+#include "dcone/params.h"
+#include "linalg/bordered.h"
+#include "linalg/whole.h"
+#include "model/model.h"
+#include "protocol/protocol.h"
+
+#include "smallcase.h"
+
+/* LAPACK (linked with libdcone) */
+void dgesv_(const int *n, const int *nrhs, double *a, const int *lda, int *ipiv, double *b,
+            const int *ldb, int *info);
+void dsyev_(const char *jobz, const char *uplo, const int *n, double *a, const int *lda,
+            double *w, double *work, const int *lwork, int *info);
+
+enum { N = 40 };
+
+/* A symmetric indefinite N x N matrix: a tridiagonal with diagonal from
+ * -3 to 4, couplings 0.7, and one coupling 0.3 seven apart; dense
+ * (column-major, full) and as its upper triangle in compressed columns. */
+struct mat {
+	double dense[N * N];
+	long colp[N + 1];
+	int rowi[3 * N];
+	double val[3 * N];
+	struct dc_csc A;
+};
+
+static void mat_build(struct mat *m, double shift)
+{
+	memset(m->dense, 0, sizeof m->dense);
+	for (int i = 0; i < N; i++) {
+		m->dense[i * N + i] = -3.0 + 7.0 * (double)((i * 17) % N) / N - shift;
+		if (i + 1 < N)
+			m->dense[i * N + i + 1] = m->dense[(i + 1) * N + i] = 0.7;
+		if (i + 7 < N && i % 5 == 0)
+			m->dense[i * N + i + 7] = m->dense[(i + 7) * N + i] = 0.3;
+	}
+	long k = 0;
+	for (int c = 0; c < N; c++) {
+		m->colp[c] = k;
+		for (int r = 0; r <= c; r++)
+			if (m->dense[c * N + r] != 0.0) {
+				m->rowi[k] = r;
+				m->val[k++] = m->dense[c * N + r];
+			}
+	}
+	m->colp[N] = k;
+	m->A = (struct dc_csc){ N, k, m->colp, m->rowi, m->val };
+}
+
+static double inf_norm_rows(const double *a, int n)   /* column-major n x n */
+{
+	double best = 0.0;
+	for (int r = 0; r < n; r++) {
+		double s = 0.0;
+		for (int c = 0; c < n; c++)
+			s += fabs(a[c * n + r]);
+		best = fmax(best, s);
+	}
+	return best;
+}
+
+static double inf_norm(const double *v, int n)
+{
+	double m = 0.0;
+	for (int k = 0; k < n; k++)
+		m = fmax(m, fabs(v[k]));
+	return m;
+}
+
+/* |M z + rhs|_inf (column-major M of order n). */
+static double residual_of(const double *M, int n, const double *z, const double *rhs)
+{
+	double m = 0.0;
+	for (int r = 0; r < n; r++) {
+		double s = rhs[r];
+		for (int c = 0; c < n; c++)
+			s += M[c * n + r] * z[c];
+		m = fmax(m, fabs(s));
+	}
+	return m;
+}
+
+static void test_bordered_dense(void **state)
+{
+	(void)state;
+	char err[DC_ERRLEN];
+	static struct mat m;
+	mat_build(&m, 0.05);
+	struct dc_whole F;
+	assert_int_equal(dc_whole_init_ldl(&F, &m.A, err), DC_OK);
+	assert_true(dc_whole_factor_ldl(&F, &m.A) > 0);   /* indefinite */
+	double g[N], gd[N], tx[N], dx[N], b[N];
+	for (int k = 0; k < N; k++) {
+		g[k] = sin(1.0 + k);
+		gd[k] = cos(0.5 * k);
+		tx[k] = 0.1 * sin(0.3 * k);
+	}
+	const double td = 0.6, w = 0.8, r = 0.25;
+	double dd;
+	assert_int_equal(dc_bordered_solve(&F, N, g, gd, tx, td, w, r, dx, &dd, b), 0);
+
+	/* the dense bordered matrix and its LU solve */
+	enum { M1 = N + 1 };
+	static double M[M1 * M1], Mlu[M1 * M1], Minv[M1 * M1];
+	double rhs[M1], z[M1], zref[M1];
+	for (int c = 0; c < N; c++)
+		for (int rr = 0; rr < N; rr++)
+			M[c * M1 + rr] = m.dense[c * N + rr];
+	for (int k = 0; k < N; k++) {
+		M[N * M1 + k] = gd[k];       /* last column */
+		M[k * M1 + N] = w * tx[k];   /* last row */
+		rhs[k] = g[k];
+		zref[k] = -g[k];
+		z[k] = dx[k];
+	}
+	M[N * M1 + N] = td;
+	rhs[N] = r;
+	zref[N] = -r;
+	z[N] = dd;
+	memcpy(Mlu, M, sizeof M);
+	int n = M1, one = 1, info, ipiv[M1];
+	dgesv_(&n, &one, Mlu, &n, ipiv, zref, &n, &info);
+	assert_int_equal(info, 0);
+	memset(Minv, 0, sizeof Minv);
+	for (int k = 0; k < M1; k++)
+		Minv[k * M1 + k] = 1.0;
+	memcpy(Mlu, M, sizeof M);
+	dgesv_(&n, &n, Mlu, &n, ipiv, Minv, &n, &info);
+	assert_int_equal(info, 0);
+
+	const double normM = inf_norm_rows(M, M1), normMinv = inf_norm_rows(Minv, M1);
+	const double tol_z = 1e3 * M1 * DBL_EPSILON * (normM * inf_norm(z, M1) + inf_norm(rhs, M1));
+	const double tol_r = 1e3 * M1 * DBL_EPSILON * (normM * inf_norm(zref, M1) + inf_norm(rhs, M1));
+	const double res_z = residual_of(M, M1, z, rhs), res_r = residual_of(M, M1, zref, rhs);
+	double diff = 0.0;
+	for (int k = 0; k < M1; k++)
+		diff = fmax(diff, fabs(z[k] - zref[k]));
+	print_message("  bordered solve: residual %.3g (dense LU %.3g), |z - z_LU| %.3g, bound "
+	              "%.3g\n", res_z, res_r, diff, normMinv * (res_z + res_r));
+	assert_true(res_z <= tol_z);
+	assert_true(res_r <= tol_r);
+	assert_true(diff <= normMinv * (res_z + res_r) + DBL_MIN);
+	dc_whole_free(&F);
+}
+
+/* The eigenvalues of the matrix (ascending). */
+static void eigenvalues(const struct mat *m, double *lam)
+{
+	static double a[N * N];
+	memcpy(a, m->dense, sizeof a);
+	int n = N, lwork = 64 * N, info;
+	double *work = malloc((size_t)lwork * sizeof *work);
+	assert_non_null(work);
+	dsyev_("N", "U", &n, a, &n, lam, work, &lwork, &info);
+	free(work);
+	assert_int_equal(info, 0);
+}
+
+static void test_inertia_dense(void **state)
+{
+	(void)state;
+	char err[DC_ERRLEN];
+	static struct mat m;
+	double lam[N], u[N], v[N];
+	mat_build(&m, 0.0);
+	eigenvalues(&m, lam);
+	struct dc_whole F;
+	assert_int_equal(dc_whole_init_ldl(&F, &m.A, err), DC_OK);
+	/* shifts half-way between consecutive eigenvalues: every count */
+	for (int j = 0; j <= N; j++) {
+		const double sigma = j == 0 ? lam[0] - 1.0
+		                            : j == N ? lam[N - 1] + 1.0 : 0.5 * (lam[j - 1] + lam[j]);
+		mat_build(&m, sigma);
+		/* the pattern is the same, its values shifted */
+		assert_int_equal(dc_whole_factor_ldl(&F, &m.A), j);
+	}
+	/* the eigenvalue nearest zero, one 1e-3 of the gap from it */
+	const int j = N / 2;
+	const double gap = fmin(lam[j] - lam[j - 1], lam[j + 1] - lam[j]);
+	const double sigma = lam[j] - 1e-3 * gap;
+	mat_build(&m, sigma);
+	assert_int_equal(dc_whole_factor_ldl(&F, &m.A), j);
+	memset(u, 0, sizeof u);
+	const double mu = dc_bordered_nearest_eig(&F, &m.A, 8, u, v);
+	const double want = lam[j] - sigma;
+	const double tol = 1e3 * N * DBL_EPSILON * (fabs(lam[0]) + fabs(lam[N - 1]) + fabs(sigma));
+	print_message("  nearest eigenvalue %.15g, dsyev %.15g (|diff| %.3g, tol %.3g)\n", mu, want,
+	              fabs(mu - want), tol);
+	assert_true(fabs(mu - want) <= tol);
+	dc_whole_free(&F);
+}
+
+/* ---- the small sheet ----------------------------------------------------- */
+
+/* |g|_2 over the free dofs of m at x. */
+static double force_norm(const struct dc_model *m, const double *x)
+{
+	const int n = m->sheet->n;
+	double *f = malloc(3 * (size_t)n * sizeof *f);
+	assert_non_null(f);
+	struct dc_energy e;
+	dc_model_eval(m, x, f, &e);
+	double s = 0.0;
+	for (int i = 0; i < n; i++)
+		if (!m->fixed[i])
+			s += f[3 * i] * f[3 * i] + f[3 * i + 1] * f[3 * i + 1] + f[3 * i + 2] * f[3 * i + 2];
+	free(f);
+	return sqrt(s);
+}
+
+static void test_fold_small_sheet(void **state)
+{
+	(void)state;
+	char err[DC_ERRLEN];
+	struct dc_params p;
+	tu_small_case(&p);
+	p.eps_max = 0.135;
+	p.steps = 27;
+	p.protocol = DC_PROTOCOL_CONTINUATION;
+	tu_params_resolve(&p);
+	struct dc_experiment *ex;
+	assert_int_equal(dc_experiment_create(&ex, &p, err), DC_OK);
+	const int n = dc_experiment_sheet(ex)->n, last = dc_experiment_last_step(&p);
+	struct dc_step *rows = calloc((size_t)last + 1, sizeof *rows);
+	double *xj = malloc(3 * (size_t)n * sizeof *xj);
+	assert_non_null(rows);
+	assert_non_null(xj);
+	int nrows = 0, jump = -1;
+	double lmin = NAN, g_j = NAN;
+	while (dc_experiment_next_index(ex) <= last) {
+		assert_int_equal(dc_experiment_next(ex, &rows[nrows], err), DC_OK);
+		const struct dc_step *st = &rows[nrows];
+		if (!st->converged)
+			fail_msg("row %d (d %.9g) did not converge: residual %.3g", nrows, st->d,
+			         st->residual);
+		assert_true(st->residual < p.ftol);
+		if (st->point == DC_CONT_JUMP && jump < 0) {
+			jump = nrows;
+			memcpy(xj, dc_experiment_positions(ex), 3 * (size_t)n * sizeof *xj);
+			const struct dc_model *m = dc_experiment_model(ex);
+			lmin = tu_lambda_min(m, xj, NULL, NULL);
+			g_j = force_norm(m, xj);
+		}
+		nrows++;
+	}
+	/* a fold located where the branch turns smoothly */
+	int smooth = -1;
+	for (int k = 1; k + 1 < nrows; k++)
+		if (rows[k].point == DC_CONT_FOLD && fabs(rows[k].dd_ds) < p.cont_fold_tol) {
+			smooth = k;
+			break;
+		}
+	assert_true(smooth > 0);
+	const struct dc_step *fo = &rows[smooth];
+	print_message("  fold at d %.9g mm (eps %.6g): F %.6g N, dd/ds %.3g, residual %.3g N, "
+	              "negative eigenvalues %d | %d | %d; %d rows\n", fo->d, fo->eps, fo->force,
+	              fo->dd_ds, fo->residual, rows[smooth - 1].n_neg, fo->n_neg,
+	              rows[smooth + 1].n_neg, nrows);
+	assert_int_equal(abs(rows[smooth - 1].n_neg - rows[smooth + 1].n_neg), 1);
+	/* the jump from the first fold of the stable path against the
+	 * quasi-static run at its load */
+	assert_true(jump > 0);
+	assert_int_equal(rows[jump].n_neg, 0);
+	struct dc_params q = p;
+	q.protocol = DC_PROTOCOL_QUASISTATIC;
+	tu_params_resolve(&q);
+	struct dc_experiment *eq;
+	assert_int_equal(dc_experiment_create(&eq, &q, err), DC_OK);
+	struct dc_step sq;
+	assert_int_equal(dc_experiment_next(eq, &sq, err), DC_OK);
+	assert_int_equal(dc_experiment_step_to(eq, rows[jump].d, &sq, err), DC_OK);
+	assert_true(sq.converged);
+	const double *xq = dc_experiment_positions(eq);
+	const double bound = (g_j + force_norm(dc_experiment_model(eq), xq)) / lmin;
+	double dist2 = 0.0, dmax = 0.0;
+	for (int i = 0; i < 3 * n; i++) {
+		dist2 += (xj[i] - xq[i]) * (xj[i] - xq[i]);
+		dmax = fmax(dmax, fabs(xj[i] - xq[i]));
+	}
+	print_message("  jump to d %.9g mm: |x - x_quasistatic| %.3g mm (largest %.3g), bound "
+	              "%.3g; F %.9g vs %.9g N\n", rows[jump].d, sqrt(dist2), dmax, bound,
+	              rows[jump].force, sq.force);
+	assert_true(sqrt(dist2) <= bound);
+	dc_experiment_destroy(eq);
+	dc_experiment_destroy(ex);
+	free(rows);
+	free(xj);
+}
+
+int main(void)
+{
+	const struct CMUnitTest tests[] = {
+		cmocka_unit_test(test_bordered_dense),
+		cmocka_unit_test(test_inertia_dense),
+		cmocka_unit_test(test_fold_small_sheet),
+	};
+	return cmocka_run_group_tests(tests, NULL, NULL);
+}
