@@ -202,6 +202,10 @@ void dc_run_verdict_from_rows(const struct dc_step *rows, int nrows,
 	v->hold_step = -1;
 	v->hold_eps = v->hold_time = v->hold_F_before = v->hold_F_after = NAN;
 	v->hold_change = NAN;
+	if (nrows > 1 && rows[1].s > 0) {
+		v->cont_rows = rows;
+		v->cont_nrows = nrows;
+	}
 	for (int k = 1; k < nrows; k++)
 		if (rows[k].d == rows[k - 1].d && rows[k].time > rows[k - 1].time) {
 			v->hold_step = rows[k].step;
@@ -219,6 +223,80 @@ static int add_int(cJSON *o, const char *key, long v, int known)
 	if (!known)
 		return cJSON_AddNullToObject(o, key) != NULL;
 	return cJSON_AddNumberToObject(o, key, (double)v) != NULL;
+}
+
+/* A row's total energy [mJ]. */
+static double row_energy(const struct dc_step *r)
+{
+	double e = 0.0;
+	for (int t = 0; t < DC_NTERMS; t++)
+		e += r->E[t];
+	return e;
+}
+
+/* The energy a snap from fold f to jump j released [mJ]: the fold's
+ * energy less the new branch's at the fold's load, E_j - F_j (d_j - d_f)
+ * (the jump is computed a little past the fold: to first order in that
+ * step, dE/dd = F). */
+static double release(const struct dc_step *f, const struct dc_step *j)
+{
+	return row_energy(f) - (row_energy(j) - j->force * (j->d - f->d));
+}
+
+/* summary.json's "continuation": the first fold of the stable path (F_c
+ * and eps_c from the fold, not the load grid), and each fold, bifurcation
+ * and jump with the inertia either side and, for a jump, the energy the
+ * snap released (release). */
+static int add_continuation(cJSON *o, const struct dc_step *rows, int nrows)
+{
+	static const char *const kinds[] = { "point", "fold", "bifurcation", "jump" };
+	cJSON *c = cJSON_AddObjectToObject(o, "continuation");
+	int ok = c != NULL, first = -1, nf = 0, nb = 0, nj = 0;
+	for (int k = 1; k < nrows; k++) {
+		nf += rows[k].point == DC_CONT_FOLD;
+		nb += rows[k].point == DC_CONT_BIFURCATION;
+		nj += rows[k].point == DC_CONT_JUMP;
+		if (first < 0 && rows[k].point == DC_CONT_FOLD && rows[k - 1].n_neg == 0)
+			first = k;
+	}
+	const struct dc_step *f = first >= 0 ? &rows[first] : NULL;
+	ok = ok && dc_json_add_num(c, "F_c_fold", f ? f->force : NAN);
+	ok = ok && dc_json_add_num(c, "eps_c_fold", f ? f->eps : NAN);
+	ok = ok && dc_json_add_num(c, "d_c_fold", f ? f->d : NAN);
+	ok = ok && dc_json_add_num(c, "dd_ds_fold", f ? f->dd_ds : NAN);
+	ok = ok && add_int(c, "fold_step", f ? f->step : 0, f != NULL);
+	ok = ok && add_int(c, "n_folds", nf, 1);
+	ok = ok && add_int(c, "n_bifurcations", nb, 1);
+	ok = ok && add_int(c, "n_jumps", nj, 1);
+	ok = ok && dc_json_add_num(c, "s_end", rows[nrows - 1].s);
+	cJSON *arr = ok ? cJSON_AddArrayToObject(c, "points") : NULL;
+	ok = ok && arr;
+	int last_fold = -1;
+	for (int k = 1; ok && k < nrows; k++) {
+		const struct dc_step *r = &rows[k];
+		if (r->point == DC_CONT_REGULAR)
+			continue;
+		cJSON *j = cJSON_CreateObject();
+		ok = j && cJSON_AddItemToArray(arr, j);
+		ok = ok && cJSON_AddStringToObject(j, "kind", kinds[r->point]) != NULL;
+		ok = ok && add_int(j, "step", r->step, 1);
+		ok = ok && add_int(j, "branch", r->branch, 1);
+		ok = ok && dc_json_add_num(j, "d", r->d);
+		ok = ok && dc_json_add_num(j, "eps", r->eps);
+		ok = ok && dc_json_add_num(j, "force", r->force);
+		ok = ok && dc_json_add_num(j, "dd_ds", r->dd_ds);
+		ok = ok && dc_json_add_num(j, "E", row_energy(r));
+		ok = ok && add_int(j, "n_neg_before", rows[k - 1].n_neg, 1);
+		ok = ok && add_int(j, "n_neg_after", k + 1 < nrows ? rows[k + 1].n_neg : 0,
+		                   k + 1 < nrows);
+		const int stable_fold = r->point == DC_CONT_FOLD && rows[k - 1].n_neg == 0;
+		if (r->point == DC_CONT_JUMP)
+			ok = ok && dc_json_add_num(j, "energy_release",
+			                           last_fold >= 0 ? release(&rows[last_fold], r) : NAN);
+		if (stable_fold)
+			last_fold = k;
+	}
+	return ok;
 }
 
 int dc_summary_json_write(const char *path, const struct dc_summary *s,
@@ -281,6 +359,8 @@ int dc_summary_json_write(const char *path, const struct dc_summary *s,
 			ok = ok && dc_json_add_num(hj, "change", v->hold_change);
 		}
 	}
+	if (v && v->cont_rows)
+		ok = ok && add_continuation(o, v->cont_rows, v->cont_nrows);
 	ok = ok && (!pv || dc_provenance_json_add(o, pv));
 	if (!ok) {
 		cJSON_Delete(o);

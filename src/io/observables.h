@@ -45,6 +45,11 @@ struct dc_run_verdict {
 	double hold_eps, hold_time;       /* eps of the held clamp, the hold's length [ms] */
 	double hold_F_before, hold_F_after;  /* force at the hold's start and end [N] */
 	double hold_change;               /* (after - before) / |before| */
+	/* protocol = continuation (its rows have an arclength s > 0; else
+	 * rows is NULL): the rows, whose folds, bifurcations and jumps
+	 * summary.json lists (docs/output.md) */
+	const struct dc_step *cont_rows;
+	int cont_nrows;
 };
 void dc_run_verdict_from_rows(const struct dc_step *rows, int nrows,
                               struct dc_run_verdict *v);

@@ -12,10 +12,9 @@
  *   G(x, d) = 0,   N = w t_x.(x - x0) + t_d (d - d0) - ds = 0,
  *
  * (x0, d0) the last point, (t_x, t_d) its unit tangent in the norm
- * |(dx, dd)|^2 = w |dx|^2 + dd^2, w = 1 / (free particles): the arclength
- * s is in mm, and a step ds moves the load by about ds where the sheet
- * follows the support (alpha^2 = 1/w = the free particles in the notation
- * |dx|^2 + alpha^2 dd^2).  The corrector is Newton on the bordered system,
+ * |(dx, dd)|^2 = w |dx|^2 + dd^2, w = 1 (ARC_WEIGHT; alpha = 1 in the
+ * notation |dx|^2 + alpha^2 dd^2): the arclength s is in mm, the sheet's
+ * motion and the load's alike.  The corrector is Newton on the bordered system,
  * two solves with one LDL' factor of the Hessian H, which may be
  * indefinite (linalg/bordered.h); the factor's D gives the number of
  * negative eigenvalues (Sylvester), each row's n_neg.  The tangent of a
@@ -272,33 +271,48 @@ static int cont_create(void **state, const struct dc_protocol_env *env, char *er
 
 /* ---- the residual, its load derivative and the factor -------------------- */
 
-/* Places the support at d in x (3n), gives the terms the load, and
- * evaluates: g = dE/dx on the free dofs (may be NULL), f = -dE/dx (3n).
- * Returns the residual (largest free-particle force [N]). */
-static double residual(struct cont *c, double *x, double d, double *g, struct dc_energy *e)
+/* Places support s at d in x (3n), gives the terms the load, and
+ * evaluates m: f = -dE/dx (3n), g = dE/dx on the free dofs of H (by free
+ * index; may be NULL).  Returns the residual (largest free-particle
+ * force [N]). */
+static double eval_at(const struct dc_support *s, struct dc_model *m, const struct dc_hess *H,
+                      double *x, double d, double *g, double *f, struct dc_energy *e)
 {
-	dc_support_place(&c->env.su->support, d, x);
-	c->env.model->load = d;
-	dc_model_eval(c->env.model, x, c->f, e);
+	dc_support_place(s, d, x);
+	m->load = d;
+	dc_model_eval(m, x, f, e);
 	if (g)
-		for (int k = 0; k < c->nc; k++)
-			g[k] = -c->f[3 * c->H.part[k / 3] + k % 3];
-	return dc_model_residual(c->env.model, c->f);
+		for (int k = 0; k < H->ncol; k++)
+			g[k] = -f[3 * H->part[k / 3] + k % 3];
+	return dc_model_residual(m, f);
 }
 
-/* gd = dG/dd at (x, d) by the central difference of the support's and the
- * terms' load; x's constrained particles are left at d. */
-static void load_derivative(struct cont *c, double *x, double d)
+void dc_cont_load_derivative(const struct dc_support *s, struct dc_model *m,
+                             const struct dc_hess *H, const double *x, double d, double delta,
+                             double *gd, double *xt, double *f, double *g)
 {
 	struct dc_energy e;
-	const size_t n3 = n3_of(c);
-	memcpy(c->xt, x, n3 * sizeof *c->xt);
-	residual(c, c->xt, d + c->delta, c->gd, &e);
-	residual(c, c->xt, d - c->delta, c->v, &e);
-	for (int k = 0; k < c->nc; k++)
-		c->gd[k] = (c->gd[k] - c->v[k]) / (2.0 * c->delta);
+	memcpy(xt, x, 3 * (size_t)m->sheet->n * sizeof *xt);
+	eval_at(s, m, H, xt, d + delta, gd, f, &e);
+	eval_at(s, m, H, xt, d - delta, g, f, &e);
+	for (int k = 0; k < H->ncol; k++)
+		gd[k] = (gd[k] - g[k]) / (2.0 * delta);
+	m->load = d;
+}
+
+/* eval_at with the continuation's support, model and Hessian. */
+static double residual(struct cont *c, double *x, double d, double *g, struct dc_energy *e)
+{
+	return eval_at(&c->env.su->support, c->env.model, &c->H, x, d, g, c->f, e);
+}
+
+/* c->gd = dG/dd at (x, d) (dc_cont_load_derivative); x's constrained
+ * particles are left at d. */
+static void load_derivative(struct cont *c, double *x, double d)
+{
+	dc_cont_load_derivative(&c->env.su->support, c->env.model, &c->H, x, d, c->delta, c->gd,
+	                        c->xt, c->f, c->v);
 	dc_support_place(&c->env.su->support, d, x);
-	c->env.model->load = d;
 }
 
 /* The Hessian at (x, d) factorized: its number of negative eigenvalues,

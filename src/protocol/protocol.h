@@ -63,6 +63,16 @@ void dc_step_energies(struct dc_step *st, const struct dc_energy *e);
  * residual. */
 void dc_step_gauge(struct dc_step *st, const struct dc_setup *su, const double *x);
 
+/* Continuation's load derivative (continuation.c): gd = dG/dd, G = dE/dx
+ * on the free dofs of H (by free index), at positions x (3n) and load d
+ * [mm], by the central difference over d +- delta of support s placing its
+ * particles and the terms' load m->load (left at d); xt, f: 3n scratch,
+ * g: H->ncol scratch. */
+struct dc_support;
+void dc_cont_load_derivative(const struct dc_support *s, struct dc_model *m,
+                             const struct dc_hess *H, const double *x, double d, double delta,
+                             double *gd, double *xt, double *f, double *g);
+
 /* The load d [mm] of the experiment's current positions (its path's). */
 double dc_experiment_load(const struct dc_experiment *ex);
 

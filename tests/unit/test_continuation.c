@@ -12,6 +12,8 @@
  *   with the factor gives the eigenvalue nearest zero to round-off when
  *   the shift puts one 1e-3 of the gap from zero (the iterate's error
  *   shrinks by 1e-3 an iteration).
+ * - The load derivative G_d against the clamp's analytic mixed block of
+ *   the Hessian (test_load_derivative_clamp says the bound).
  * - On the small sheet pulled through the ring (smallcase.h) to
  *   eps 0.135, past the first snap of the load-stepped run: every row an
  *   equilibrium (residual < ftol); a fold located where the branch turns
@@ -37,6 +39,7 @@
 #include "dcone/experiment.h"
 #include "dcone/params.h"
 #include "linalg/bordered.h"
+#include "linalg/hessian.h"
 #include "linalg/whole.h"
 #include "model/model.h"
 #include "protocol/protocol.h"
@@ -230,6 +233,76 @@ static void test_inertia_dense(void **state)
 
 /* ---- the small sheet ----------------------------------------------------- */
 
+/* The load derivative G_d of the continuation (a central difference over
+ * d +- delta, delta = 1e-5 q0) against the clamp's analytic mixed block:
+ * the clamp lifts its particles rigidly in z, so G_d = sum over the
+ * clamped j of d2E / dx dz_j, read off the Hessian of the sheet with no
+ * particle held.  The difference's truncation, (delta/q0)^2 / 6 |G_d|
+ * (its third derivative varies on the scale q0), and its rounding: each
+ * force a sum of at most 18 terms (6 bonds, 12 triplets of a particle),
+ * each off by eps R_p k_max from its positions' rounding (|x| <= R_p,
+ * k_max the Hessian's largest diagonal entry), divided by 2 delta, twice:
+ * within 18 eps R_p k_max / delta + (delta/q0)^2 |G_d|_inf. */
+static void test_load_derivative_clamp(void **state)
+{
+	(void)state;
+	char err[DC_ERRLEN];
+	struct dc_params p;
+	tu_small_case(&p);
+	p.steps = 4;
+	tu_params_resolve(&p);
+	struct dc_experiment *ex;
+	assert_int_equal(dc_experiment_create(&ex, &p, err), DC_OK);
+	struct dc_step st;
+	for (int k = 0; k <= 2; k++)
+		assert_int_equal(dc_experiment_next(ex, &st, err), DC_OK);
+	assert_true(st.converged && st.d > 0);
+	const struct dc_setup *su = dc_experiment_setup(ex);
+	struct dc_model m = *dc_experiment_model(ex);
+	const int n = su->sheet.n;
+	const size_t n3 = 3 * (size_t)n;
+	struct dc_hess H, Hf;
+	assert_int_equal(dc_hess_build(&H, &su->sheet, m.fixed, err), DC_OK);
+	unsigned char *none = calloc((size_t)n, 1);
+	double *x = malloc(n3 * sizeof *x), *xt = malloc(n3 * sizeof *xt);
+	double *f = malloc(n3 * sizeof *f), *gd = malloc((size_t)H.ncol * sizeof *gd);
+	double *g = malloc((size_t)H.ncol * sizeof *g);
+	assert_true(none && x && xt && f && gd && g);
+	memcpy(x, dc_experiment_positions(ex), n3 * sizeof *x);
+	dc_cont_load_derivative(&su->support, &m, &H, x, st.d, 1e-5 * p.q0, gd, xt, f, g);
+	struct dc_model mf = m;
+	mf.fixed = none;
+	assert_int_equal(dc_hess_build(&Hf, &su->sheet, none, err), DC_OK);
+	assert_int_equal(dc_model_hessian(&mf, x, &Hf), DC_OK);
+	double emax = 0.0, gmax = 0.0, kmax = 0.0;
+	for (int r = 0; r < Hf.ncol; r++)
+		kmax = fmax(kmax, fabs(dc_hess_get(&Hf, r, r)));
+	for (int k = 0; k < H.ncol; k++) {
+		const int i = H.part[k / 3], a = k % 3;
+		double an = 0.0;
+		for (int j = 0; j < n; j++)
+			if (m.fixed[j])
+				an += dc_hess_get(&Hf, 3 * Hf.dof[i] + a, 3 * Hf.dof[j] + 2);
+		emax = fmax(emax, fabs(gd[k] - an));
+		gmax = fmax(gmax, fabs(an));
+	}
+	const double delta = 1e-5 * p.q0;
+	const double tol = 18.0 * DBL_EPSILON * p.R_p * kmax / delta + 1e-10 * gmax;
+	print_message("  G_d: |central difference - analytic|_inf %.3g of |G_d|_inf %.3g N/mm "
+	              "(bound %.3g)\n", emax, gmax, tol);
+	assert_true(gmax > 0.0);
+	assert_true(emax <= tol);
+	dc_hess_free(&H);
+	dc_hess_free(&Hf);
+	free(none);
+	free(x);
+	free(xt);
+	free(f);
+	free(gd);
+	free(g);
+	dc_experiment_destroy(ex);
+}
+
 /* |g|_2 over the free dofs of m at x. */
 static double force_norm(const struct dc_model *m, const double *x)
 {
@@ -330,6 +403,7 @@ int main(void)
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_bordered_dense),
 		cmocka_unit_test(test_inertia_dense),
+		cmocka_unit_test(test_load_derivative_clamp),
 		cmocka_unit_test(test_fold_small_sheet),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
