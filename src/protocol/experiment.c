@@ -22,6 +22,7 @@ struct dc_experiment {
 	const struct dc_protocol_ops *ops;
 	void *proto;                  /* the protocol's state */
 	int next;                     /* next step to compute */
+	int done;                     /* the protocol's path ended (ops->done) */
 };
 
 int dc_experiment_create(struct dc_experiment **exp, const struct dc_params *p, char *err)
@@ -114,16 +115,18 @@ void dc_step_gauge(struct dc_step *st, const struct dc_setup *su, const double *
 int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 {
 	const int k = ex->next, last = dc_experiment_last_step(&ex->su.p);
-	if (k > last) {
+	if (k > last || ex->done) {
 		snprintf(err, DC_ERRLEN, "the run is complete: all %d load steps are done", last);
 		return DC_EINVAL;
 	}
 	int rc = ex->ops->next(ex->proto, k, st, err);
 	if (rc == DC_OK)
 		ex->next = k + 1;
-	/* a protocol whose path ended before its last row: the run is done */
+	/* a protocol whose path ended before its last row: the run is done
+	 * (dc_experiment_next_index says last + 1; the checkpoint's next step
+	 * stays the row count) */
 	if (rc == DC_OK && ex->ops->done && ex->ops->done(ex->proto))
-		ex->next = last + 1;
+		ex->done = 1;
 	st->self_close = st->self_cross = -1;   /* the run directory checks */
 	return rc;
 }
@@ -138,7 +141,10 @@ int dc_experiment_step_to(struct dc_experiment *ex, double d, struct dc_step *st
 	return rc;
 }
 
-int dc_experiment_next_index(const struct dc_experiment *ex) { return ex->next; }
+int dc_experiment_next_index(const struct dc_experiment *ex)
+{
+	return ex->done ? dc_experiment_last_step(&ex->su.p) + 1 : ex->next;
+}
 const struct dc_setup *dc_experiment_setup(const struct dc_experiment *ex) { return &ex->su; }
 const struct dc_model *dc_experiment_model(const struct dc_experiment *ex) { return &ex->model; }
 const struct dc_sheet *dc_experiment_sheet(const struct dc_experiment *ex) { return &ex->su.sheet; }

@@ -398,11 +398,49 @@ static void test_fold_small_sheet(void **state)
 	free(xj);
 }
 
+/* What the protocol does not support it refuses, naming the key. */
+static void test_refusals(void **state)
+{
+	(void)state;
+	char err[DC_ERRLEN];
+	struct dc_params p;
+	struct dc_experiment *ex;
+	static const struct { const char *key, *value, *says; } bad[] = {
+		{ "solver", "fire", "solver = newton" },
+		{ "threads", "2", "threads = 2" },
+		{ "self_contact", "on", "self_contact = off" },
+	};
+	for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+		tu_small_case(&p);
+		p.protocol = DC_PROTOCOL_CONTINUATION;
+		assert_int_equal(dc_params_set(&p, NULL, bad[k].key, bad[k].value, "the test", err),
+		                 DC_OK);
+		tu_params_resolve(&p);
+		err[0] = '\0';
+		assert_int_equal(dc_experiment_create(&ex, &p, err), DC_EINVAL);
+		assert_non_null(strstr(err, bad[k].says));
+	}
+	tu_small_case(&p);
+	p.protocol = DC_PROTOCOL_CONTINUATION;
+	tu_params_resolve(&p);
+	assert_int_equal(dc_experiment_create(&ex, &p, err), DC_OK);
+	struct dc_step st;
+	assert_int_equal(dc_experiment_next(ex, &st, err), DC_OK);
+	assert_int_equal(dc_experiment_step_to(ex, 0.01, &st, err), DC_EINVAL);
+	assert_non_null(strstr(err, "protocol = quasistatic"));
+	struct dc_exp_state es;
+	dc_experiment_get_state(ex, &es);
+	assert_int_equal(dc_experiment_set_state(ex, &es, err), DC_EINVAL);
+	assert_non_null(strstr(err, "does not resume"));
+	dc_experiment_destroy(ex);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_bordered_dense),
 		cmocka_unit_test(test_inertia_dense),
+		cmocka_unit_test(test_refusals),
 		cmocka_unit_test(test_load_derivative_clamp),
 		cmocka_unit_test(test_fold_small_sheet),
 	};
