@@ -2,6 +2,7 @@
  * set-up, walked for energy, forces, Hessian and the projection of trial
  * points; the residual.  No thread count is set for the process: each
  * parallel region is given the model's (num_threads). */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -308,6 +309,28 @@ double dc_model_max_distance(const struct dc_model *m, const double *a, const do
 			c2 = s;
 	}
 	return sqrt(c2);
+}
+
+double dc_model_roundoff(const struct dc_model *m, const double *x, const struct dc_energy *e)
+{
+	const int n = m->sheet->n;
+	struct dc_term t[DC_NTERMS];
+	const int nt = bound_terms(m, t);
+	double b = 0.0;
+	for (int k = 0; k < nt; k++) {
+		const double E = e->term[t[k].slot];
+		b += t[k].ops->roundoff ? t[k].ops->roundoff(t[k].data, n, x, E)
+		                        : t[k].ops->count(t[k].data, n) * DBL_EPSILON * fabs(E);
+	}
+	if (m->f_ext) {
+		double W = 0.0;
+		for (int i = 0; i < 3 * n; i++)
+			W += fabs(m->f_ext[i] * x[i]);
+		b += 3.0 * n * DBL_EPSILON * W;
+	}
+	if (m->gauge)
+		b += m->gauge->n * DBL_EPSILON * fabs(e->gauge);
+	return b;
 }
 
 double dc_model_residual(const struct dc_model *m, const double *f)

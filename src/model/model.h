@@ -112,6 +112,12 @@ int dc_model_follow(const struct dc_model *m, const double *x, double *xt);
 /* Assembles the Hessian over the free dofs of H (built for m->fixed). */
 int dc_model_hessian(const struct dc_model *m, const double *x, struct dc_hess *H);
 
+/* A bound [mJ] on the round-off of e->total, the energy dc_model_eval gave
+ * at x: each term's (its roundoff, terms/term.h), the external work's
+ * (3n DBL_EPSILON sum |f_ext,i x_i|) and the gauge's.  Two energies closer
+ * than the sum of their bounds cannot be told apart. */
+double dc_model_roundoff(const struct dc_model *m, const double *x, const struct dc_energy *e);
+
 /* Largest |f_i| over free particles [N]; NaN if any force is not finite. */
 double dc_model_residual(const struct dc_model *m, const double *f);
 

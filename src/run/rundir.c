@@ -426,7 +426,9 @@ static int write_step(struct dc_rundir *r, const struct dc_step *st, char *err)
 	const int k1 = first_cone_step(r);
 	if (rc == DC_OK && (has_snapshot(p, st->step) || st->step == k1))
 		rc = write_snapshot(r, st->step, err);
-	if (rc == DC_OK && st->step == k1 && r->x_last_step == k1 - 1 && !has_snapshot(p, k1 - 1))
+	/* (a cone already on the flat sheet of step 0 has no step before) */
+	if (rc == DC_OK && st->step == k1 && k1 > 0 && r->x_last_step == k1 - 1 &&
+	    !has_snapshot(p, k1 - 1))
 		rc = write_snapshot_of(r, k1 - 1, r->x_last, err);
 	if (rc == DC_OK) {
 		memcpy(r->x_last, dc_experiment_positions(r->ex),

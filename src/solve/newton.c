@@ -11,7 +11,11 @@
  * equilibrium and the shifted steps make little progress, the same
  * direction serves twice: the shift is brought down to twice its
  * curvature where it was far above it, and where the residual grows the
- * iterate first moves along it as far as the force follows.  The symbolic
+ * iterate first moves along it as far as the force follows.  Where the
+ * line search of a fresh factorization finds no Armijo decrease, a full
+ * step that lowers the residual, or else a trial that brings a contact
+ * in, is taken if the energy does not rise beyond its round-off
+ * (fallback: near-zero modes make such steps).  The symbolic
  * analysis is done once in dc_newton_create and reused by every
  * factorization.
  *
@@ -329,6 +333,10 @@ struct state {
 	 * Newton's (the exact one, or conjugate gradients' on this Hessian),
 	 * else a chord step */
 	int fresh, reuse, cg_off, h_at_x, newton;
+	/* of the last line search: the shortest trial step that brought a
+	 * contact in (more particles in contact than at x; 0: none), and the
+	 * residual of the full step's trial point (NAN: not evaluated) */
+	double a_enter, res_full;
 };
 
 enum next { GO, AGAIN, STOP };  /* the next phase, the next iteration, the end */
@@ -578,6 +586,8 @@ static int backtrack(struct state *s, double slope, double *alpha, double *res_t
 	struct dc_newton *w = s->w;
 	*alpha = 1.0;
 	*res_t = s->res;
+	s->a_enter = 0.0;
+	s->res_full = NAN;
 	for (int ls = 0; ls < 40; ls++, *alpha *= 0.5) {
 		trial(&w->H, s->m, s->x, s->p, *alpha, s->o->ftol, w->xt);
 		if (eval(w, s->m, w->xt, w->ft, &s->et) != DC_OK) {
@@ -587,6 +597,10 @@ static int backtrack(struct state *s, double slope, double *alpha, double *res_t
 		}
 		double dE = s->et.total - s->e.total;
 		*res_t = dc_model_residual(s->m, w->ft);
+		if (s->et.n_contact > s->e.n_contact)
+			s->a_enter = *alpha;
+		if (ls == 0)
+			s->res_full = *res_t;
 		int armijo = dE <= -1e-4 * *alpha * slope;
 		/* a chord step is taken whole, and only when it lowers the
 		 * residual: one that does not says the earlier factorization no
@@ -595,6 +609,72 @@ static int backtrack(struct state *s, double slope, double *alpha, double *res_t
 			return *res_t < s->res && (armijo || s->lam == 0.0);
 		if (armijo || (ls == 0 && s->lam == 0.0 && *res_t < s->res))
 			return 1;
+	}
+	return 0;
+}
+
+/* The trial point x + alpha p into w->xt (its force, energy; its residual
+ * into *res_t): whether it may be taken, its energy no higher than x's
+ * within the round-off of the two (dc_model_roundoff) and it doing what
+ * it was chosen for (entry: a contact brought in; else the residual
+ * lowered). */
+static int take_within_roundoff(struct state *s, double alpha, int entry, double *res_t)
+{
+	struct dc_newton *w = s->w;
+	trial(&w->H, s->m, s->x, s->p, alpha, s->o->ftol, w->xt);
+	if (eval(w, s->m, w->xt, w->ft, &s->et) != DC_OK)
+		return 0;
+	*res_t = dc_model_residual(s->m, w->ft);
+	if (entry ? !(s->et.n_contact > s->e.n_contact) : !(*res_t < s->res))
+		return 0;
+	const double tol = dc_model_roundoff(s->m, s->x, &s->e) +
+	                   dc_model_roundoff(s->m, w->xt, &s->et);
+	return s->et.total - s->e.total <= tol;
+}
+
+/* No step along p lowered the energy by Armijo's rule, on this iterate's
+ * own factorization: where the energy cannot tell, a step that the force
+ * or the contacts say helps.  Two cases, measured with support = indent
+ * and a point indenter, where the in-plane translations are near-zero
+ * modes (docs/model.md, "Rigid modes"):
+ *
+ * - the full step lowers the residual, but its energy change is below
+ *   the round-off of the energy sum: judged by the force, as the
+ *   unshifted full step is in backtrack, here whatever the shift (the
+ *   near-zero modes make H indefinite by round-off: a shift of 3.2e-12
+ *   on R_r = 4, h = 0.027, q0 = 0.15, where every dE of 40 halvings was
+ *   round-off, 1e-17 to 1.5e-15 mJ against a bound of 9.3e-14, and the
+ *   full step took the residual from 1.16e-8 to 1.4e-9 N);
+ *
+ * - a trial brought a contact in: a particle just out of the ring's
+ *   reach, which the force presses into it, and which H therefore lacks
+ *   (its contact stiffness).  The Newton step sends it into the ring as
+ *   deep as the linear model goes; the trial stops it at the lip (the
+ *   ring's trial, ring.c), a change of the step at first order, and what
+ *   is left of the step is no descent direction: on Chaieb's sheet
+ *   (R_r = 15, eps 0.005) the step's slope f . p = +1.8e-10 mJ, the trial
+ *   path's -2.3e-10 mJ (its energy rising linearly in alpha down to the
+ *   round-off), because the step was almost orthogonal to the force (cos
+ *   2e-6: mostly along the translations) and the entering particle
+ *   carried more than all of f . p (3.8e-5 N, the residual, times its
+ *   1.1e-5 mm normal step).  Every iteration met the same particle out
+ *   of reach.  The entry itself is the step that helps (an active-set
+ *   step of projected Newton methods): the shortest trial that brought
+ *   the contact in, and the next Hessian holds the contact.
+ *
+ * Returns whether a step was taken (w->xt then), its alpha and residual
+ * in *alpha, *res_t, and in *entry whether it was the entry. */
+static int fallback(struct state *s, double *alpha, double *res_t, int *entry)
+{
+	*entry = 0;
+	if (s->res_full < s->res && take_within_roundoff(s, 1.0, 0, res_t)) {
+		*alpha = 1.0;
+		return 1;
+	}
+	if (s->a_enter > 0.0 && take_within_roundoff(s, s->a_enter, 1, res_t)) {
+		*alpha = s->a_enter;
+		*entry = 1;
+		return 1;
 	}
 	return 0;
 }
@@ -614,6 +694,7 @@ static enum next line_search(struct state *s)
 	double alpha, res_t;
 	int accepted = backtrack(s, dc_dot(nc, s->tmp, s->p), &alpha, &res_t);
 	s->r->iterations++;
+	int entered = 0;
 	if (!accepted) {
 		/* on an earlier factorization: factorize here */
 		if (!s->fresh) {
@@ -621,8 +702,10 @@ static enum next line_search(struct state *s)
 			s->cg_off = 1;
 			return AGAIN;
 		}
-		s->r->outcome = DC_MIN_STALLED;
-		return STOP;
+		if (!fallback(s, &alpha, &res_t, &entered)) {
+			s->r->outcome = DC_MIN_STALLED;
+			return STOP;
+		}
 	}
 	take_trial(s);
 	s->h_at_x = 0;
@@ -633,8 +716,9 @@ static enum next line_search(struct state *s)
 	/* keep the factorization for the next step only while a full step
 	 * contracts the residual fast enough to beat a new one */
 	s->reuse = o->reuse && alpha == 1.0 && res_t <= o->reuse_rate * s->res;
-	s->rising = s->lam > 0.0 && res_t > s->res;
-	s->slow = s->lam > 0.0 && res_t > 0.5 * s->res;
+	/* an entry is no step of the shifted model: it says nothing of it */
+	s->rising = !entered && s->lam > 0.0 && res_t > s->res;
+	s->slow = !entered && s->lam > 0.0 && res_t > 0.5 * s->res;
 	s->fresh = 0;
 	s->res = res_t;
 	return AGAIN;

@@ -1,6 +1,7 @@
 /* Bending term of Eq. 1:  E_b = kb sum_triplets (1 + cos theta_ijk)  [mJ],
  * kb = E h^3 / (8 sqrt(3)), theta the angle at the middle particle j between
  * a = x_i - x_j and b = x_k - x_j (theta = pi, E = 0 when straight). */
+#include <float.h>
 #include <math.h>
 
 #include "core/parallel.h"
@@ -207,6 +208,23 @@ static double bend_energy(const void *data, int n, const double *x,
 	return E;
 }
 
+/* Each triplet's cos theta = (a . b) / (|a| |b|) carries at most about 9
+ * roundings of a quantity of magnitude 1 (the dot product's three
+ * products and two sums, 1/|a|^2, 1/|b|^2, the square root, the product)
+ * and 1 + cos one more: |error| <= 10 DBL_EPSILON kb a triplet, whatever
+ * its energy kb (1 + cos) (near zero where the sheet is nearly flat); the
+ * sum of n nonnegative energies adds at most n DBL_EPSILON E.  On
+ * Chaieb's sheet (R_r = 15, h = 0.1, q0 = 0.25: kb = 0.26 mJ, 42,459
+ * triplets) the energy differences of trial points that differ by 1e-9 mm
+ * scattered by 2e-14 mJ; this bound is 2.5e-11 mJ. */
+static double bend_roundoff(const void *data, int n, const double *x, double energy)
+{
+	const struct dc_triplets *t = data;
+	(void)n;
+	(void)x;
+	return (double)t->n * DBL_EPSILON * (10.0 * fabs(t->k) + fabs(energy));
+}
+
 static void bend_hessian(const void *data, int n, const double *x, struct dc_hess *H,
                          int nthreads)
 {
@@ -244,6 +262,7 @@ const struct dc_term_ops dc_term_bend = {
 	.energy = bend_energy,
 	.hessian = bend_hessian,
 	.per_particle = bend_per_particle,
+	.roundoff = bend_roundoff,
 	.snap_energy = "e_bend",
 	.lammps_energy = "eangle",
 	.lammps = bend_lammps,

@@ -133,6 +133,12 @@ struct dc_term_ops {
 	void (*destroy)(void *state);
 	void (*prepare)(void *state, int n, const double *x, int force);
 	int (*pairs)(void *state, const double *x, int in_contact, const int **ij);
+	/* Optional (NULL: count DBL_EPSILON |energy|, the round-off of a sum of
+	 * count items of one sign): a bound [mJ] on the round-off of its
+	 * energy `energy` at x, from the magnitudes its items are computed
+	 * from, which may far exceed the energy itself (the bending's
+	 * kb (1 + cos theta), cos theta within a few DBL_EPSILON of -1). */
+	double (*roundoff)(const void *data, int n, const double *x, double energy);
 	/* The LAMMPS quantity that is its energy in the deck ("ebond"). */
 	const char *lammps_energy;
 	/* Writes its lines of each part of the LAMMPS deck (NULL: none; the
