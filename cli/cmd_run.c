@@ -385,8 +385,13 @@ static void print_summary(const struct dc_rundir *rd, const struct run_ui *u)
 	}
 	cli_fmt_clock(dc_now_seconds() - u->t_start, wall, sizeof wall);
 	const int nlast = dc_experiment_last_step(p), kh = dc_experiment_hold_step(p);
-	printf("steps        %d of %d done (0 to %d), %d converged\n", nrows, nlast + 1, nlast,
-	       conv);
+	if (p->protocol == DC_PROTOCOL_CONTINUATION)
+		/* the path ends where it reaches eps_max: cont_points + 1 is a cap */
+		printf("rows         %d done (0 to %d; at most cont_points + 1 = %d), %d "
+		       "converged\n", nrows, nrows - 1, nlast + 1, conv);
+	else
+		printf("steps        %d of %d done (0 to %d), %d converged\n", nrows, nlast + 1,
+		       nlast, conv);
 	if (kh >= 0 && nrows > kh + 1)
 		printf("hold         F %.6g -> %.6g N during %.6g ms at eps = %.6g\n",
 		       rows[kh].force + 0.0, rows[kh + 1].force + 0.0,

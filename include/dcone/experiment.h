@@ -107,9 +107,14 @@ enum dc_cont_point {
 	DC_CONT_FOLD,          /* a fold located (|dd/ds| < cont_fold_tol) */
 	DC_CONT_BIFURCATION,   /* the inertia changed without a fold: located
 	                          where the eigenvalue nearest zero is */
-	DC_CONT_JUMP           /* the stable equilibrium reached from a fold of
+	DC_CONT_JUMP,          /* the stable equilibrium reached from a fold of
 	                          the stable path: the start of a new branch */
+	DC_CONT_FOLD_UNREFINED /* a fold bracketed (dd/ds changed sign) but not
+	                          located (the corrector failed inside the
+	                          bracket): the bracket's end with the smaller
+	                          |dd/ds| */
 };
+enum { DC_CONT_POINT_KINDS = DC_CONT_FOLD_UNREFINED + 1 };
 
 struct dc_experiment;
 

@@ -180,6 +180,15 @@ int dc_params_resolve(struct dc_params *p, struct dc_params_prov *prov,
  * On error p and prov are untouched. */
 int dc_params_resolve_damped(struct dc_params *p, struct dc_params_prov *prov,
                              char *err);
+/* The rules of protocol = continuation on resolved p (docs/parameters.md,
+ * "Continuation"): support = clamp or pin, threads = 1, cont_ds_min <=
+ * cont_ds_max and cont_ds >= cont_ds_min where given, cont_fold_tol < 1.
+ * An error names the keys, their values and, where prov is not NULL,
+ * where each came from, e.g.
+ *   cont_ds_min = 0.01 must not exceed cont_ds_max = 0.001 (cont_ds_min
+ *   from the command line, cont_ds_max from case.ini line 7) */
+int dc_params_check_continuation(const struct dc_params *p, const struct dc_params_prov *prov,
+                                 char *err);
 /* 1 if row i has an auto value that is still unresolved (0, which its rule
  * refuses): after dc_params_resolve, a damped-only key of another protocol,
  * or self_radius without self-contact. */

@@ -101,15 +101,17 @@ X(DOUBLE, cont_ds, "mm", "0", NONNEG, NULL,
 X(DOUBLE, cont_ds_max, "mm", "0", NONNEG, NULL,
   "continuation: largest arclength step (0: the smaller of 4 load steps and q0)")
 X(DOUBLE, cont_ds_min, "mm", "0", NONNEG, NULL,
-  "continuation: smallest arclength step; a point not found above it ends the run "
-  "(0: 1e-6 load steps)")
+  "continuation: smallest arclength step; where no point is found above it the stable "
+  "path's corner is a fold (the jump next), the unstable branch's end the jump, "
+  "elsewhere the run ends (0: 1e-6 load steps; at most cont_ds_max)")
 X(DOUBLE, cont_fold_tol, "-", "1e-4", POSITIVE, NULL,
-  "continuation: a fold is located where |dd/ds| is below this")
+  "continuation: a fold is located where |dd/ds| is below this (< 1)")
 X(DOUBLE, cont_unstable_extent, "mm", "0", NONNEG, NULL,
   "continuation: arclength followed along the unstable branch past a fold of the "
   "stable path before the jump to the stable branch (0: 10 load steps)")
 X(INT, cont_points, "-", "2000", INT_POS, NULL,
-  "continuation: the most points (rows) the run computes before eps_max")
+  "continuation: cap on the rows after the flat sheet (cont_points + 1 rows at most; "
+  "the run ends at eps_max, the log warns where the cap ends it before)")
 /* solver */
 X(ENUM, solver, "-", "newton", NAME, solver_names,
   "minimizer: newton (sparse Cholesky) or fire")

@@ -243,20 +243,29 @@ static double release(const struct dc_step *f, const struct dc_step *j)
 	return row_energy(f) - (row_energy(j) - j->force * (j->d - f->d));
 }
 
+/* A fold row of a continuation, located or not. */
+static int is_fold(const struct dc_step *r)
+{
+	return r->point == DC_CONT_FOLD || r->point == DC_CONT_FOLD_UNREFINED;
+}
+
 /* summary.json's "continuation": the first fold of the stable path (F_c
  * and eps_c from the fold, not the load grid), and each fold, bifurcation
  * and jump with the inertia either side and, for a jump, the energy the
  * snap released (release). */
 static int add_continuation(cJSON *o, const struct dc_step *rows, int nrows)
 {
-	static const char *const kinds[] = { "point", "fold", "bifurcation", "jump" };
+	static const char *const kinds[] = { "point", "fold", "bifurcation", "jump",
+	                                     "fold_unrefined" };
+	_Static_assert(sizeof kinds / sizeof kinds[0] == DC_CONT_POINT_KINDS,
+	               "kinds[] follows enum dc_cont_point");
 	cJSON *c = cJSON_AddObjectToObject(o, "continuation");
 	int ok = c != NULL, first = -1, nf = 0, nb = 0, nj = 0;
 	for (int k = 1; k < nrows; k++) {
-		nf += rows[k].point == DC_CONT_FOLD;
+		nf += is_fold(&rows[k]);
 		nb += rows[k].point == DC_CONT_BIFURCATION;
 		nj += rows[k].point == DC_CONT_JUMP;
-		if (first < 0 && rows[k].point == DC_CONT_FOLD && rows[k - 1].n_neg == 0)
+		if (first < 0 && is_fold(&rows[k]) && rows[k - 1].n_neg == 0)
 			first = k;
 	}
 	const struct dc_step *f = first >= 0 ? &rows[first] : NULL;
@@ -278,7 +287,8 @@ static int add_continuation(cJSON *o, const struct dc_step *rows, int nrows)
 			continue;
 		cJSON *j = cJSON_CreateObject();
 		ok = j && cJSON_AddItemToArray(arr, j);
-		ok = ok && cJSON_AddStringToObject(j, "kind", kinds[r->point]) != NULL;
+		const int kind = r->point >= 0 && r->point < DC_CONT_POINT_KINDS ? r->point : 0;
+		ok = ok && cJSON_AddStringToObject(j, "kind", kinds[kind]) != NULL;
 		ok = ok && add_int(j, "step", r->step, 1);
 		ok = ok && add_int(j, "branch", r->branch, 1);
 		ok = ok && dc_json_add_num(j, "d", r->d);
@@ -289,7 +299,7 @@ static int add_continuation(cJSON *o, const struct dc_step *rows, int nrows)
 		ok = ok && add_int(j, "n_neg_before", rows[k - 1].n_neg, 1);
 		ok = ok && add_int(j, "n_neg_after", k + 1 < nrows ? rows[k + 1].n_neg : 0,
 		                   k + 1 < nrows);
-		const int stable_fold = r->point == DC_CONT_FOLD && rows[k - 1].n_neg == 0;
+		const int stable_fold = is_fold(r) && rows[k - 1].n_neg == 0;
 		if (r->point == DC_CONT_JUMP)
 			ok = ok && dc_json_add_num(j, "energy_release",
 			                           last_fold >= 0 ? release(&rows[last_fold], r) : NAN);

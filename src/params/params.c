@@ -715,6 +715,44 @@ static int resolve(struct dc_params *p, struct dc_params_prov *prov, char *err)
 	return DC_OK;
 }
 
+/* refuse, with the sources only where prov says them. */
+#define REFUSE_CONT(rows, ...) \
+	(prov ? refuse(err, prov, rows, __VA_ARGS__) \
+	      : (snprintf(err, DC_ERRLEN, __VA_ARGS__), DC_EINVAL))
+
+int dc_params_check_continuation(const struct dc_params *p, const struct dc_params_prov *prov,
+                                 char *err)
+{
+	/* the indenter's load is a term's, not a placed support's: at d = 0
+	 * its branch starts with the sheet not yet touched (the tangent's
+	 * load component at round-off) */
+	if (p->support == DC_SUPPORT_INDENT)
+		return REFUSE_CONT(ROWS(DC_ROW_support, DC_ROW_protocol),
+		                   "support = indent does not work with protocol = continuation "
+		                   "(its branch from the flat sheet has no load direction): use "
+		                   "support = clamp or pin, or protocol = quasistatic");
+	if (p->threads != 1)
+		return REFUSE_CONT(ROWS(DC_ROW_threads, DC_ROW_protocol),
+		                   "threads = %d must be 1 for protocol = continuation (its LDL' "
+		                   "factorization is serial)", p->threads);
+	if (p->cont_ds_min > 0 && p->cont_ds_max > 0 && p->cont_ds_min > p->cont_ds_max)
+		return REFUSE_CONT(ROWS(DC_ROW_cont_ds_min, DC_ROW_cont_ds_max),
+		                   "cont_ds_min = %.15g must not exceed cont_ds_max = %.15g",
+		                   p->cont_ds_min, p->cont_ds_max);
+	if (p->cont_ds > 0 && p->cont_ds_min > 0 && p->cont_ds < p->cont_ds_min)
+		return REFUSE_CONT(ROWS(DC_ROW_cont_ds, DC_ROW_cont_ds_min),
+		                   "cont_ds = %.15g must not be below cont_ds_min = %.15g",
+		                   p->cont_ds, p->cont_ds_min);
+	/* |dd/ds| <= 1 on a unit tangent: a tolerance of 1 or more takes
+	 * every point for a fold */
+	if (!(p->cont_fold_tol < 1.0))
+		return REFUSE_CONT(ROWS(DC_ROW_cont_fold_tol),
+		                   "cont_fold_tol = %.15g must be below 1 (|dd/ds| <= 1 on the unit "
+		                   "tangent: every point would be a fold)", p->cont_fold_tol);
+	return DC_OK;
+}
+#undef REFUSE_CONT
+
 /* Runs f on copies of p and prov, so that a failure leaves them as they
  * were. */
 static int on_copies(int (*f)(struct dc_params *, struct dc_params_prov *, char *),

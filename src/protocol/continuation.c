@@ -85,6 +85,10 @@ enum { BACKTRACK_MAX = 6 };
 enum { LOCATE_MAX = 40 };
 /* Inverse iterations for the eigenvalue nearest zero. */
 enum { EIG_ITERS = 8 };
+/* The flat sheet's tangent must move the load by at least this much of
+ * its unit arclength: below it the branch leaves d = 0 without the load
+ * (a support whose load reaches the sheet only later). */
+#define START_TD_MIN 1e-6
 /* The jump from a fold: the load past the fold, as a fraction of the load
  * grid's step. */
 #define JUMP_FRACTION 0.01
@@ -201,11 +205,11 @@ static int cont_create(void **state, const struct dc_protocol_env *env, char *er
 		         "Hessian pattern of self_contact = on: run it with self_contact = off");
 		return DC_EINVAL;
 	}
-	if (p->threads > 1) {
-		snprintf(err, DC_ERRLEN, "protocol = continuation runs on one thread (its LDL' "
-		         "factorization is serial): threads = %d must be 1", p->threads);
-		return DC_EINVAL;
-	}
+	/* support, threads and the cont_* keys (rundir checks them first,
+	 * naming where each came from) */
+	int rc = dc_params_check_continuation(p, NULL, err);
+	if (rc != DC_OK)
+		return rc;
 	struct cont *c = calloc(1, sizeof *c);
 	if (!c) {
 		snprintf(err, DC_ERRLEN, "out of memory for the continuation");
@@ -213,7 +217,7 @@ static int cont_create(void **state, const struct dc_protocol_env *env, char *er
 	}
 	c->env = *env;
 	c->p = p;
-	int rc = dc_hess_build(&c->H, &env->su->sheet, env->model->fixed, err);
+	rc = dc_hess_build(&c->H, &env->su->sheet, env->model->fixed, err);
 	if (rc != DC_OK) {
 		free(c);
 		return rc;
@@ -405,9 +409,9 @@ static int finish_point(struct cont *c, const struct point *o, struct point *q, 
  * energy) at the load q->d reached, from the iterate q->x reached.  The
  * point is kept if it is a stable equilibrium within BRANCH_GUARD times
  * the predictor's largest move of a particle (pred_move [mm]) of that
- * iterate: on the branch.  1 found, 0 not, <0 solver error. */
+ * iterate: on the branch.  1 found, 0 not, <0 solver error (err). */
 static int relax_at_load(struct cont *c, const struct point *o, double pred_move,
-                         struct point *q)
+                         struct point *q, char *err)
 {
 	const struct dc_params *p = c->p;
 	memcpy(c->xp, q->x, n3_of(c) * sizeof *c->xp);
@@ -418,8 +422,7 @@ static int relax_at_load(struct cont *c, const struct point *o, double pred_move
 	                             .max_step = p->max_step,
 	                             .max_travel = BRANCH_GUARD * pred_move };
 	struct dc_min_result r;
-	char e2[DC_ERRLEN];
-	if (dc_newton_minimize(c->newton, c->env.model, q->x, &no, &r, e2) != DC_OK)
+	if (dc_newton_minimize(c->newton, c->env.model, q->x, &no, &r, err) != DC_OK)
 		return -1;
 	c->iters += r.iterations;
 	c->facts += r.factorizations;
@@ -431,8 +434,9 @@ static int relax_at_load(struct cont *c, const struct point *o, double pred_move
 
 /* The point at arclength step ds from o along o's tangent into q (its
  * tangent oriented along o's, its inertia, its residual below ftol).
- * 1: found, 0: the corrector did not converge, <0: solver error. */
-static int point_at(struct cont *c, const struct point *o, double ds, struct point *q)
+ * 1: found, 0: the corrector did not converge, <0: solver error (err). */
+static int point_at(struct cont *c, const struct point *o, double ds, struct point *q,
+                    char *err)
 {
 	const struct dc_params *p = c->p;
 	const size_t n3 = n3_of(c);
@@ -464,7 +468,7 @@ static int point_at(struct cont *c, const struct point *o, double ds, struct poi
 			return tangent(c, q, o) == 0 ? 1 : 0;
 		}
 		if (it >= STALL_ITER && r > 0.5 * r_prev && o->n_neg == 0)
-			return relax_at_load(c, o, pred_move, q);
+			return relax_at_load(c, o, pred_move, q, err);
 		r_prev = r;
 		if (it == CORRECTOR_MAX_ITER)
 			break;
@@ -501,7 +505,7 @@ static int point_at(struct cont *c, const struct point *o, double ds, struct poi
 		memcpy(q->x, c->xn, n3 * sizeof *q->x);
 		q->d += alpha * dd;
 	}
-	return o->n_neg == 0 ? relax_at_load(c, o, pred_move, q) : 0;
+	return o->n_neg == 0 ? relax_at_load(c, o, pred_move, q, err) : 0;
 }
 
 /* The eigenvalue of q's Hessian nearest zero (q's factor must be the one
@@ -556,9 +560,9 @@ static void advance_path(struct cont *c, const struct point *q)
 
 /* Locates the fold between o (t_d = o->td) and the point at step ds_hi
  * (t_d of the other sign): regula falsi (Illinois) on t_d over the step
- * from o.  The fold into q.  1 located, 0 not, <0 error. */
+ * from o.  The fold into q.  1 located, 0 not, <0 solver error (err). */
 static int locate_fold(struct cont *c, const struct point *o, double ds_hi, double td_hi,
-                       struct point *q)
+                       struct point *q, char *err)
 {
 	double a = 0.0, fa = o->td, bb = ds_hi, fb = td_hi;
 	int side = 0;
@@ -566,7 +570,7 @@ static int locate_fold(struct cont *c, const struct point *o, double ds_hi, doub
 		double sm = a - fa * (bb - a) / (fb - fa);
 		if (!(sm > a && sm < bb))
 			sm = 0.5 * (a + bb);
-		int rc = point_at(c, o, sm, q);
+		int rc = point_at(c, o, sm, q, err);
 		if (rc < 0)
 			return rc;
 		if (rc == 0)
@@ -599,14 +603,15 @@ static int locate_fold(struct cont *c, const struct point *o, double ds_hi, doub
  * step ds_hi (another n_neg): bisection in the step on the inertia until
  * the bracket is cont_fold_tol ds_hi (the eigenvalue nearest zero, linear
  * in the step there, then as small relative to its change over the
- * step).  The point, with that eigenvalue (lam), into q. */
+ * step).  The point, with that eigenvalue (lam), into q; <0 solver error
+ * (err). */
 static int locate_bifurcation(struct cont *c, const struct point *o, double ds_hi,
-                              struct point *q)
+                              struct point *q, char *err)
 {
 	double a = 0.0, bb = ds_hi;
 	for (int it = 0; it < LOCATE_MAX; it++) {
 		const double sm = 0.5 * (a + bb);
-		int rc = point_at(c, o, sm, q);
+		int rc = point_at(c, o, sm, q, err);
 		if (rc <= 0)
 			return rc;
 		q->lam = nearest_eig(c, q);
@@ -702,6 +707,16 @@ static int start(struct cont *c, struct dc_step *st, char *err)
 		snprintf(err, DC_ERRLEN, "the tangent of the flat sheet's branch is not finite");
 		return DC_ESOLVER;
 	}
+	/* the branch must leave the flat sheet stable and with the load */
+	if (c->cur.n_neg > 0 || !(fabs(c->cur.td) >= START_TD_MIN)) {
+		char sup[40];
+		dc_params_format_value(c->p, dc_params_index("support"), sup, sizeof sup);
+		snprintf(err, DC_ERRLEN, "protocol = continuation cannot start from the flat sheet "
+		         "with support = %s: its Hessian has %ld negative eigenvalues and its "
+		         "tangent's dd/ds = %.3g (needs 0 and |dd/ds| >= %g)", sup, c->cur.n_neg,
+		         c->cur.td, START_TD_MIN);
+		return DC_EINVAL;
+	}
 	fill_row(c, 0, &c->cur, DC_CONT_REGULAR, st);
 	c->started = 1;
 	return DC_OK;
@@ -770,9 +785,11 @@ static int cont_next(void *state, int k, struct dc_step *st, char *err)
 	}
 	/* the next point, the step halved until the corrector converges */
 	for (;;) {
-		rc = point_at(c, &c->cur, c->ds, &c->trial);
+		rc = point_at(c, &c->cur, c->ds, &c->trial, err);
 		if (rc > 0)
 			break;
+		if (rc < 0)
+			return DC_ESOLVER;
 		c->ds *= 0.5;
 		if (c->ds >= c->ds_min)
 			continue;
@@ -795,7 +812,7 @@ static int cont_next(void *state, int k, struct dc_step *st, char *err)
 			c->done = 1;
 		}
 		st->seconds = dc_now_seconds() - t0;
-		return rc < 0 ? DC_ESOLVER : DC_OK;
+		return rc;
 	}
 	const int took = c->trial.iters;
 	const double ds = c->ds;
@@ -805,32 +822,50 @@ static int cont_next(void *state, int k, struct dc_step *st, char *err)
 	if ((o->td > 0) != (c->trial.td > 0)) {
 		/* a fold between o and trial */
 		point_copy(&c->pending, &c->trial, n3, c->nc);
-		rc = locate_fold(c, o, ds, c->pending.td, &c->lo);
+		rc = locate_fold(c, o, ds, c->pending.td, &c->lo, err);
 		if (rc < 0)
 			return DC_ESOLVER;
 		located = rc;
 		kind = DC_CONT_FOLD;
 	} else if (o->n_neg != c->trial.n_neg) {
 		point_copy(&c->pending, &c->trial, n3, c->nc);
-		rc = locate_bifurcation(c, o, ds, &c->lo);
+		rc = locate_bifurcation(c, o, ds, &c->lo, err);
 		if (rc < 0)
 			return DC_ESOLVER;
 		located = rc;
 		kind = DC_CONT_BIFURCATION;
 	}
+	/* the located point is this row, the bracketing one the next */
+	const struct point *row = &c->lo;
+	int then_pending = 1;
+	if (kind == DC_CONT_FOLD && !located) {
+		/* the fold not refined (the corrector failed inside the bracket):
+		 * its row is the bracket's end with the smaller |dd/ds| (o again,
+		 * or the bracketing point without a row after it) */
+		kind = DC_CONT_FOLD_UNREFINED;
+		located = 1;
+		if (fabs(c->pending.td) < fabs(o->td)) {
+			row = &c->pending;
+			then_pending = 0;
+		} else {
+			point_copy(&c->lo, o, n3, c->nc);
+		}
+	}
 	if (located) {
-		/* the located point is this row, the bracketing one the next */
 		const int stable_before = o->n_neg == 0;
 		const int dir = o->td > 0 ? 1 : -1;
-		accept(c, k, &c->lo, kind, st);
+		const int is_fold = kind == DC_CONT_FOLD || kind == DC_CONT_FOLD_UNREFINED;
+		accept(c, k, row, kind, st);
 		c->done = 0;
-		fill_row(c, k + 1, &c->pending, DC_CONT_REGULAR, &c->pending_row);
-		c->have_pending = 1;
-		if (kind == DC_CONT_FOLD && stable_before && !c->past_fold) {
-			point_copy(&c->fold, &c->lo, n3, c->nc);
+		if (then_pending) {
+			fill_row(c, k + 1, &c->pending, DC_CONT_REGULAR, &c->pending_row);
+			c->have_pending = 1;
+		}
+		if (is_fold && stable_before && !c->past_fold) {
+			point_copy(&c->fold, &c->cur, n3, c->nc);
 			c->fold_dir = dir;
 			c->past_fold = 1;
-		} else if (kind == DC_CONT_FOLD && c->past_fold) {
+		} else if (is_fold && c->past_fold) {
 			/* the unstable branch folds back: the jump comes next */
 			c->past_fold = 2;
 		}

@@ -249,6 +249,16 @@ static int has_snapshot(const struct dc_params *p, int step)
 	       (p->dump_every > 0 && step % p->dump_every == 0);
 }
 
+/* A continuation's snapshots besides has_snapshot's: row k when it is a
+ * fold, a bifurcation or a jump (the critical states), and the last row
+ * of a path that has ended (its last step is a cap, rarely reached). */
+static int cont_snapshot(const struct dc_rundir *r, int k)
+{
+	if (r->p.protocol != DC_PROTOCOL_CONTINUATION || k < 0 || k >= r->nrows)
+		return 0;
+	return r->rows[k].point != DC_CONT_REGULAR || (k == r->nrows - 1 && dc_rundir_complete(r));
+}
+
 /* DIR/vtk/series.pvd: the snapshot steps of the rows so far, eps as time. */
 static int write_series(struct dc_rundir *r, char *err)
 {
@@ -266,7 +276,7 @@ static int write_series(struct dc_rundir *r, char *err)
 		struct stat sb;
 		int on_disk = dc_vtu_path(path, sizeof path, r->dir, r->rows[k].step, err) == DC_OK &&
 		              stat(path, &sb) == 0;
-		if (has_snapshot(&r->p, r->rows[k].step) || on_disk) {
+		if (has_snapshot(&r->p, r->rows[k].step) || cont_snapshot(r, k) || on_disk) {
 			steps[m] = r->rows[k].step;
 			eps[m++] = r->rows[k].eps;
 		}
@@ -454,7 +464,8 @@ static int write_step(struct dc_rundir *r, const struct dc_step *st, char *err)
 	/* the figures show the states just before and after the first cone:
 	 * both get a snapshot when it forms */
 	const int k1 = first_cone_step(r);
-	if (rc == DC_OK && (has_snapshot(p, st->step) || st->step == k1))
+	if (rc == DC_OK &&
+	    (has_snapshot(p, st->step) || cont_snapshot(r, r->nrows - 1) || st->step == k1))
 		rc = write_snapshot(r, st->step, err);
 	if (rc == DC_OK && st->step == k1 && r->x_last_step == k1 - 1 && !has_snapshot(p, k1 - 1))
 		rc = write_snapshot_of(r, k1 - 1, r->x_last, err);
@@ -790,7 +801,7 @@ static int write_figures(struct dc_rundir *r, char *err)
 		int event = k1 >= 0 && (step == k1 || step == k1 - 1) &&
 		            dc_snapshot_path(path, sizeof path, r->dir, step, err) == DC_OK &&
 		            file_exists(path);
-		if (has_snapshot(&r->p, step) || event || k == r->nrows - 1)
+		if (has_snapshot(&r->p, step) || cont_snapshot(r, k) || event || k == r->nrows - 1)
 			avail[na++] = step;
 	}
 	char msg[DC_ERRLEN];
@@ -865,14 +876,18 @@ static double step_bytes(const struct dc_params *p, double *per)
 	return ((double)dc_experiment_last_step(p) + 1.0) * *per;
 }
 
-/* "steps = N (from SOURCE) needs X GB for the step records (B bytes a step)" */
+/* "steps = N (from SOURCE) needs X GB (cont_points = N for a continuation) for the step records (B bytes a step)" */
 static void steps_need(const struct dc_rundir *r, char *buf, size_t len)
 {
 	char src[DC_WHERE_LEN + 32];
 	double per, need = step_bytes(&r->p, &per);
-	dc_params_source(r->prov, dc_params_index("steps"), src, sizeof src);
-	snprintf(buf, len, "steps = %d (%.300s) needs %.3g GB for the step records (%.0f bytes "
-	         "a step, kept for the whole run)", r->p.steps, src, need / 1e9, per);
+	/* the rows' count: cont_points for a continuation, steps otherwise */
+	const int cont = r->p.protocol == DC_PROTOCOL_CONTINUATION;
+	const char *key = cont ? "cont_points" : "steps";
+	dc_params_source(r->prov, dc_params_index(key), src, sizeof src);
+	snprintf(buf, len, "%s = %d (%.300s) needs %.3g GB for the step records (%.0f bytes "
+	         "a step, kept for the whole run)", key, cont ? r->p.cont_points : r->p.steps, src,
+	         need / 1e9, per);
 }
 
 /* The step records must fit in this machine's memory. */
@@ -1019,6 +1034,10 @@ int dc_rundir_open(struct dc_rundir **rd, const struct dc_rundir_opts *o,
 		if (rc != DC_OK)
 			snprintf(err, DC_ERRLEN, "the parameter fingerprint does not fit");
 	}
+	if (rc == DC_OK && r->p.protocol == DC_PROTOCOL_CONTINUATION) {
+		rc = dc_params_check_continuation(&r->p, r->prov, err);
+		bad = rc == DC_EINVAL;
+	}
 	if (rc == DC_OK) {
 		rc = dc_experiment_create(&r->ex, &r->p, err);
 		bad = rc == DC_EINVAL;
@@ -1151,6 +1170,7 @@ static int run_steps(struct dc_rundir *r, char *err)
 	const int kh = dc_experiment_hold_step(p), last = dc_experiment_last_step(p);
 	while (dc_experiment_next_index(r->ex) <= last) {
 		struct dc_step st;
+		msg[0] = '\0';
 		int rc = dc_experiment_next(r->ex, &st, msg);
 		if (rc != DC_OK) {
 			snprintf(err, DC_ERRLEN, "step %d failed: %.400s", dc_experiment_next_index(r->ex),
@@ -1202,6 +1222,17 @@ static int run_steps(struct dc_rundir *r, char *err)
 			snprintf(err, DC_ERRLEN, "interrupted at step %d", st.step);
 			return DC_EINTR;
 		}
+	}
+	/* a continuation ends at its first stable point at eps_max, or at
+	 * its cap of rows */
+	const struct dc_step *end = r->nrows > 0 ? &r->rows[r->nrows - 1] : NULL;
+	if (p->protocol == DC_PROTOCOL_CONTINUATION && r->nrows == last + 1 && end &&
+	    !(end->stable && end->eps >= p->eps_max)) {
+		char src[DC_WHERE_LEN + 32];
+		dc_params_source(r->prov, dc_params_index("cont_points"), src, sizeof src);
+		say(r, "warning: the path stopped at cont_points = %d (%.300s) rows after the flat "
+		    "sheet, at eps %.6g before eps_max = %.6g: raise cont_points to go on",
+		    p->cont_points, src, end->eps, p->eps_max);
 	}
 	return DC_OK;
 }

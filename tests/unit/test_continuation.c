@@ -409,6 +409,9 @@ static void test_refusals(void **state)
 		{ "solver", "fire", "solver = newton" },
 		{ "threads", "2", "threads = 2" },
 		{ "self_contact", "on", "self_contact = off" },
+		{ "threads", "0", "threads = 0" },
+		{ "support", "indent", "support = indent" },
+		{ "cont_fold_tol", "1", "cont_fold_tol = 1 must be below 1" },
 	};
 	for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
 		tu_small_case(&p);
@@ -419,6 +422,32 @@ static void test_refusals(void **state)
 		err[0] = '\0';
 		assert_int_equal(dc_experiment_create(&ex, &p, err), DC_EINVAL);
 		assert_non_null(strstr(err, bad[k].says));
+	}
+	/* contradictory steps, each message naming both keys */
+	static const struct { const char *k1, *v1, *k2, *v2, *says; } pair[] = {
+		{ "cont_ds_min", "0.01", "cont_ds_max", "0.001",
+		  "cont_ds_min = 0.01 must not exceed cont_ds_max = 0.001" },
+		{ "cont_ds", "0.001", "cont_ds_min", "0.01",
+		  "cont_ds = 0.001 must not be below cont_ds_min = 0.01" },
+	};
+	for (size_t k = 0; k < sizeof pair / sizeof pair[0]; k++) {
+		struct dc_params_prov *prov = malloc(sizeof *prov);
+		assert_non_null(prov);
+		dc_params_prov_init(prov);
+		tu_small_case(&p);
+		p.protocol = DC_PROTOCOL_CONTINUATION;
+		assert_int_equal(dc_params_set(&p, prov, pair[k].k1, pair[k].v1, "the test", err),
+		                 DC_OK);
+		assert_int_equal(dc_params_set(&p, prov, pair[k].k2, pair[k].v2, "case.ini line 3",
+		                               err), DC_OK);
+		tu_params_resolve(&p);
+		err[0] = '\0';
+		assert_int_equal(dc_params_check_continuation(&p, prov, err), DC_EINVAL);
+		assert_non_null(strstr(err, pair[k].says));
+		assert_non_null(strstr(err, "from the test"));
+		assert_non_null(strstr(err, "from case.ini line 3"));
+		assert_int_equal(dc_experiment_create(&ex, &p, err), DC_EINVAL);
+		free(prov);
 	}
 	tu_small_case(&p);
 	p.protocol = DC_PROTOCOL_CONTINUATION;
