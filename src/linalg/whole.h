@@ -38,8 +38,10 @@ long dc_whole_factor_ldl(struct dc_whole *h, const struct dc_csc *A);
  * not positive), -1: failure. */
 int dc_whole_factor(struct dc_whole *h, const struct dc_csc *A, double lam);
 
-/* b = (A + lam I)^-1 b in place (ncol entries) with the last positive
- * definite factor, on the calling thread.  0, or -1 on failure. */
+/* b = (A + lam I)^-1 b in place (ncol entries) with the last factor: the
+ * last positive definite one of dc_whole_factor, or of an LDL' handle the
+ * last dc_whole_factor_ldl's (lam = 0), on the calling thread.  0, or -1
+ * on failure. */
 int dc_whole_solve(struct dc_whole *h, double *b);
 
 /* Bytes of the factor's values and indices. */

@@ -23,16 +23,19 @@
  *
  * Folds: where t_d = dd/ds changes sign between two points, regula falsi
  * (Illinois) in the step from the first one locates |t_d| < cont_fold_tol;
- * the fold is a row of its own.  A change of n_neg without a fold is a
- * bifurcation, located by bisection in the step on the sign of the
- * Hessian's eigenvalue nearest zero (inverse iteration with the factor).
+ * the fold is a row of its own (where the corrector fails inside the
+ * bracket, the bracket's end with the smaller |t_d|, marked unrefined).
+ * A change of n_neg without a fold is a bifurcation, located by bisection
+ * in the step on n_neg (the inertia of the factor); its row carries the
+ * Hessian's eigenvalue nearest zero there (inverse iteration with the
+ * factor).
  *
  * A fold of the stable path (n_neg 0 before it) is a snap: the path goes on
  * along the unstable branch for cont_unstable_extent of arclength (or until
  * that branch folds back), then jumps: from the fold's positions, moved
  * along the critical mode (t_x at the fold) to the side of lower energy,
  * Newton with its shifts (solve/minimize.h) relaxes at the fold's load plus
- * a small step (DC_CONT_JUMP_FRACTION of the arclength step: past the fold,
+ * a small step (JUMP_FRACTION of the load grid's step: past the fold,
  * where the branch of the fold no longer exists, as a load step past it)
  * to a stable equilibrium, the first point of the next branch. */
 #include <math.h>
@@ -275,6 +278,12 @@ static int cont_create(void **state, const struct dc_protocol_env *env, char *er
 
 /* ---- the residual, its load derivative and the factor -------------------- */
 
+/* The index in x (3n) of H's free dof k. */
+static inline size_t free_dof(const struct dc_hess *H, int k)
+{
+	return 3 * (size_t)H->part[k / 3] + (size_t)(k % 3);
+}
+
 /* Places support s at d in x (3n), gives the terms the load, and
  * evaluates m: f = -dE/dx (3n), g = dE/dx on the free dofs of H (by free
  * index; may be NULL).  Returns the residual (largest free-particle
@@ -287,7 +296,7 @@ static double eval_at(const struct dc_support *s, struct dc_model *m, const stru
 	dc_model_eval(m, x, f, e);
 	if (g)
 		for (int k = 0; k < H->ncol; k++)
-			g[k] = -f[3 * H->part[k / 3] + k % 3];
+			g[k] = -f[free_dof(H, k)];
 	return dc_model_residual(m, f);
 }
 
@@ -362,11 +371,19 @@ static int tangent(struct cont *c, struct point *q, const struct point *o)
 
 /* ---- a point --------------------------------------------------------------- */
 
+/* q's tangent reversed. */
+static void reverse(const struct cont *c, struct point *q)
+{
+	q->td = -q->td;
+	for (int k = 0; k < c->nc; k++)
+		q->tx[k] = -q->tx[k];
+}
+
 /* Moves the free particles of x by alpha dx (by free index). */
 static void move(const struct cont *c, double *x, const double *dxv, double alpha)
 {
 	for (int k = 0; k < c->nc; k++)
-		x[3 * c->H.part[k / 3] + k % 3] += alpha * dxv[k];
+		x[free_dof(&c->H, k)] += alpha * dxv[k];
 }
 
 /* Largest particle displacement of dx (free dofs) [mm]. */
@@ -382,6 +399,19 @@ static double largest_move(const struct cont *c, const double *dxv)
 	return sqrt(m2);
 }
 
+/* The arclength's distance of q from o, sqrt(w |x_q - x_o|^2 + (d_q -
+ * d_o)^2) over the free dofs [mm]: s grows by it from one row to the
+ * next. */
+static double distance(const struct cont *c, const struct point *o, const struct point *q)
+{
+	double s2 = (q->d - o->d) * (q->d - o->d);
+	for (int k = 0; k < c->nc; k++) {
+		const size_t j = free_dof(&c->H, k);
+		s2 += c->w * (q->x[j] - o->x[j]) * (q->x[j] - o->x[j]);
+	}
+	return sqrt(s2);
+}
+
 /* q (positions and load set, residual below ftol) factorized: its
  * inertia, G_d and tangent oriented along o's, its arclength from o's.  1,
  * or 0 where the Hessian is singular. */
@@ -394,12 +424,7 @@ static int finish_point(struct cont *c, const struct point *o, struct point *q, 
 	q->n_neg = neg;
 	q->iters = it;
 	q->lam = NAN;
-	double s2 = (q->d - o->d) * (q->d - o->d);
-	for (int k = 0; k < c->nc; k++) {
-		const int j = 3 * c->H.part[k / 3] + k % 3;
-		s2 += c->w * (q->x[j] - o->x[j]) * (q->x[j] - o->x[j]);
-	}
-	q->s = o->s + sqrt(s2);
+	q->s = o->s + distance(c, o, q);
 	return tangent(c, q, o) == 0 ? 1 : 0;
 }
 
@@ -463,7 +488,7 @@ static int point_at(struct cont *c, const struct point *o, double ds, struct poi
 		if (r < p->ftol && it > 0) {
 			q->n_neg = neg;
 			q->iters = it;
-			q->s = o->s + ds;
+			q->s = o->s + distance(c, o, q);
 			q->lam = NAN;
 			return tangent(c, q, o) == 0 ? 1 : 0;
 		}
@@ -477,7 +502,7 @@ static int point_at(struct cont *c, const struct point *o, double ds, struct poi
 		double N = q->d - o->d;
 		N *= o->td;
 		for (int k = 0; k < c->nc; k++) {
-			const int j = 3 * c->H.part[k / 3] + k % 3;
+			const size_t j = free_dof(&c->H, k);
 			N += c->w * o->tx[k] * (q->x[j] - o->x[j]);
 		}
 		N -= ds;
@@ -666,7 +691,6 @@ static int jump(struct cont *c, const struct point *fo, int dir, struct point *q
 	    DC_SNAP_CORRECTION * fabs(dj - fo->d))
 		return 0;
 	q->d = dj;
-	q->s = fo->s;
 	struct dc_energy e2;
 	residual(c, q->x, dj, c->g, &e2);
 	q->n_neg = factor(c, q->x, dj);
@@ -676,12 +700,12 @@ static int jump(struct cont *c, const struct point *fo, int dir, struct point *q
 	/* the new branch goes on with the load's direction before the fold */
 	if (tangent(c, q, NULL) != 0)
 		return 0;
-	if (dir < 0) {
-		q->td = -q->td;
-		for (int k = 0; k < c->nc; k++)
-			q->tx[k] = -q->tx[k];
-	}
+	if (dir < 0)
+		reverse(c, q);
 	q->lam = NAN;
+	/* s goes on from the last row (the end of the unstable branch) by
+	 * the distance to the new branch's point: the snap's move */
+	q->s = c->cur.s + distance(c, &c->cur, q);
 	return 1;
 }
 
@@ -722,6 +746,14 @@ static int start(struct cont *c, struct dc_step *st, char *err)
 	return DC_OK;
 }
 
+/* The path is done at its first stable point at the load d_end
+ * (eps_max). */
+static void check_done(struct cont *c)
+{
+	if (c->cur.n_neg == 0 && c->cur.d >= c->d_end)
+		c->done = 1;
+}
+
 /* Accepts q as the current point and makes it the row k. */
 static void accept(struct cont *c, int k, const struct point *q, enum dc_cont_point kind,
                    struct dc_step *st)
@@ -730,8 +762,7 @@ static void accept(struct cont *c, int k, const struct point *q, enum dc_cont_po
 		point_copy(&c->cur, q, n3_of(c), c->nc);
 	fill_row(c, k, &c->cur, kind, st);
 	advance_path(c, &c->cur);
-	if (c->cur.n_neg == 0 && c->cur.d >= c->d_end)
-		c->done = 1;
+	check_done(c);
 }
 
 /* Row k: the jump from the fold of the stable path to the next branch
@@ -772,8 +803,7 @@ static int cont_next(void *state, int k, struct dc_step *st, char *err)
 		*st = c->pending_row;
 		st->step = k;
 		advance_path(c, &c->cur);
-		if (c->cur.n_neg == 0 && c->cur.d >= c->d_end)
-			c->done = 1;
+		check_done(c);
 		return DC_OK;
 	}
 	/* past a fold of the stable path, on the unstable branch: its extent
@@ -858,6 +888,7 @@ static int cont_next(void *state, int k, struct dc_step *st, char *err)
 		accept(c, k, row, kind, st);
 		c->done = 0;
 		if (then_pending) {
+			c->pending.s = c->cur.s + distance(c, &c->cur, &c->pending);
 			fill_row(c, k + 1, &c->pending, DC_CONT_REGULAR, &c->pending_row);
 			c->have_pending = 1;
 		}

@@ -18,7 +18,10 @@
  *   eps 0.135, past the first snap of the load-stepped run: every row an
  *   equilibrium (residual < ftol); a fold located where the branch turns
  *   smoothly, |dd/ds| < cont_fold_tol, the number of negative eigenvalues
- *   of the rows either side of it differing by one; and the stable
+ *   of the rows either side of it differing by one and their loads on
+ *   one side of the fold's (a turning point); s never decreasing and
+ *   growing from row to row by at least the load's change (it is the
+ *   measured distance, d one of its components); and the stable
  *   branch reached from the first fold of the stable path (the jump row)
  *   is the one the quasi-static run reaches at the same load: their
  *   positions within (|g_c|_2 + |g_q|_2) / lambda_min, the distance of
@@ -368,6 +371,17 @@ static void test_fold_small_sheet(void **state)
 	              fo->dd_ds, fo->residual, rows[smooth - 1].n_neg, fo->n_neg,
 	              rows[smooth + 1].n_neg, nrows);
 	assert_int_equal(abs(rows[smooth - 1].n_neg - rows[smooth + 1].n_neg), 1);
+	/* a turning point of the load: the rows either side lie below (or
+	 * both above) the fold's d */
+	assert_true((rows[smooth - 1].d - fo->d) * (rows[smooth + 1].d - fo->d) > 0.0);
+	/* s is measured: it never decreases (a jump included), and from row
+	 * to row it grows by at least the load's change (s's norm has d^2
+	 * in it), to round-off */
+	for (int k = 1; k < nrows; k++) {
+		const double ds_k = rows[k].s - rows[k - 1].s, dd_k = fabs(rows[k].d - rows[k - 1].d);
+		if (!(ds_k >= dd_k * (1.0 - 1e-12)))
+			fail_msg("row %d: s grows by %.9g mm, the load by %.9g mm", k, ds_k, dd_k);
+	}
 	/* the jump from the first fold of the stable path against the
 	 * quasi-static run at its load */
 	assert_true(jump > 0);
