@@ -18,7 +18,10 @@
  *   eps 0.135, past the first snap of the load-stepped run: every row an
  *   equilibrium (residual < ftol); a fold located where the branch turns
  *   smoothly, |dd/ds| < cont_fold_tol, the number of negative eigenvalues
- *   of the rows either side of it differing by one; and the stable
+ *   of the rows either side of it differing by one and their loads on
+ *   one side of the fold's (a turning point); s never decreasing and
+ *   growing from row to row by at least the load's change (it is the
+ *   measured distance, d one of its components); and the stable
  *   branch reached from the first fold of the stable path (the jump row)
  *   is the one the quasi-static run reaches at the same load: their
  *   positions within (|g_c|_2 + |g_q|_2) / lambda_min, the distance of
@@ -368,6 +371,17 @@ static void test_fold_small_sheet(void **state)
 	              fo->dd_ds, fo->residual, rows[smooth - 1].n_neg, fo->n_neg,
 	              rows[smooth + 1].n_neg, nrows);
 	assert_int_equal(abs(rows[smooth - 1].n_neg - rows[smooth + 1].n_neg), 1);
+	/* a turning point of the load: the rows either side lie below (or
+	 * both above) the fold's d */
+	assert_true((rows[smooth - 1].d - fo->d) * (rows[smooth + 1].d - fo->d) > 0.0);
+	/* s is measured: it never decreases (a jump included), and from row
+	 * to row it grows by at least the load's change (s's norm has d^2
+	 * in it), to round-off */
+	for (int k = 1; k < nrows; k++) {
+		const double ds_k = rows[k].s - rows[k - 1].s, dd_k = fabs(rows[k].d - rows[k - 1].d);
+		if (!(ds_k >= dd_k * (1.0 - 1e-12)))
+			fail_msg("row %d: s grows by %.9g mm, the load by %.9g mm", k, ds_k, dd_k);
+	}
 	/* the jump from the first fold of the stable path against the
 	 * quasi-static run at its load */
 	assert_true(jump > 0);
@@ -409,6 +423,9 @@ static void test_refusals(void **state)
 		{ "solver", "fire", "solver = newton" },
 		{ "threads", "2", "threads = 2" },
 		{ "self_contact", "on", "self_contact = off" },
+		{ "threads", "0", "threads = 0" },
+		{ "support", "indent", "support = indent" },
+		{ "cont_fold_tol", "1", "cont_fold_tol = 1 must be below 1" },
 	};
 	for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
 		tu_small_case(&p);
@@ -419,6 +436,32 @@ static void test_refusals(void **state)
 		err[0] = '\0';
 		assert_int_equal(dc_experiment_create(&ex, &p, err), DC_EINVAL);
 		assert_non_null(strstr(err, bad[k].says));
+	}
+	/* contradictory steps, each message naming both keys */
+	static const struct { const char *k1, *v1, *k2, *v2, *says; } pair[] = {
+		{ "cont_ds_min", "0.01", "cont_ds_max", "0.001",
+		  "cont_ds_min = 0.01 must not exceed cont_ds_max = 0.001" },
+		{ "cont_ds", "0.001", "cont_ds_min", "0.01",
+		  "cont_ds = 0.001 must not be below cont_ds_min = 0.01" },
+	};
+	for (size_t k = 0; k < sizeof pair / sizeof pair[0]; k++) {
+		struct dc_params_prov *prov = malloc(sizeof *prov);
+		assert_non_null(prov);
+		dc_params_prov_init(prov);
+		tu_small_case(&p);
+		p.protocol = DC_PROTOCOL_CONTINUATION;
+		assert_int_equal(dc_params_set(&p, prov, pair[k].k1, pair[k].v1, "the test", err),
+		                 DC_OK);
+		assert_int_equal(dc_params_set(&p, prov, pair[k].k2, pair[k].v2, "case.ini line 3",
+		                               err), DC_OK);
+		tu_params_resolve(&p);
+		err[0] = '\0';
+		assert_int_equal(dc_params_check_continuation(&p, prov, err), DC_EINVAL);
+		assert_non_null(strstr(err, pair[k].says));
+		assert_non_null(strstr(err, "from the test"));
+		assert_non_null(strstr(err, "from case.ini line 3"));
+		assert_int_equal(dc_experiment_create(&ex, &p, err), DC_EINVAL);
+		free(prov);
 	}
 	tu_small_case(&p);
 	p.protocol = DC_PROTOCOL_CONTINUATION;
