@@ -78,11 +78,14 @@ check "--collect gives the same sweep.csv" cmp -s "$tmp/ref.csv" ref/sweep.csv
 
 # dcone fit on it: two done rows are too few for any relation of the table,
 # and the per-point one (theta_c against eps) finds no cone in either done
-# point's steps: the six relations and the two points' fits each say why
+# point's steps: every relation of the table (--list) but the per-point one,
+# and the two points' fits, each say why
 status=0
 "$DCONE_BIN" fit ref >"$tmp/out" 2>"$tmp/err" || status=$?
 check "dcone fit exits 0 ($(cat "$tmp/err"))" [ "$status" -eq 0 ]
-check "every relation is skipped with its reason: $(cat "$tmp/out")" [ "$(grep -c ' skipped: .*needs 3$\| skipped: .* holds it fixed$' "$tmp/out")" -eq 8 ]
+nrel=$("$DCONE_BIN" fit --list | grep -c '^[a-z0-9_]* *y = ')
+check "the table lists its relations ($nrel)" [ "$nrel" -ge 7 ]
+check "every relation is skipped with its reason: $(cat "$tmp/out")" [ "$(grep -c ' skipped: .*needs 3$\| skipped: .* holds it fixed$' "$tmp/out")" -eq $((nrel - 1 + 2)) ]
 check "the per-point fits are named by point: $(cat "$tmp/out")" \
 	[ "$(grep -c '^thetac_eps-p000[01] .*skipped' "$tmp/out")" -eq 2 ]
 check "no figures are announced: $(cat "$tmp/out")" grep -q 'fits.json$' "$tmp/out"
