@@ -911,14 +911,6 @@ static int cont_next(void *state, int k, struct dc_step *st, char *err)
 	return DC_OK;
 }
 
-static int cont_step_to(void *state, int k, double d, struct dc_step *st, char *err)
-{
-	(void)state, (void)k, (void)d, (void)st;
-	snprintf(err, DC_ERRLEN, "a step to a chosen clamp height needs protocol = "
-	         "quasistatic (this experiment's is continuation: its load follows the branch)");
-	return DC_EINVAL;
-}
-
 static int cont_set_state(void *state, const struct dc_exp_state *s, char *err)
 {
 	(void)state, (void)s;
@@ -944,7 +936,7 @@ const struct dc_protocol_ops dc_protocol_continuation = {
 	.create = cont_create,
 	.destroy = cont_destroy,
 	.next = cont_next,
-	.step_to = cont_step_to,
+	.load_follows = "the branch",
 	.set_state = cont_set_state,
 	.newton = cont_newton,
 	.done = cont_done,

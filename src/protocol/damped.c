@@ -151,14 +151,6 @@ static int damped_next(void *state, int k, struct dc_step *st, char *err)
 	return DC_OK;
 }
 
-static int damped_step_to(void *state, int k, double d, struct dc_step *st, char *err)
-{
-	(void)state, (void)k, (void)d, (void)st;
-	snprintf(err, DC_ERRLEN, "a step to a chosen clamp height needs protocol = "
-	         "quasistatic (this experiment's is damped: its load follows pull_speed)");
-	return DC_EINVAL;
-}
-
 static void damped_get_state(const void *state, struct dc_exp_state *s)
 {
 	const struct damped *m = state;
@@ -187,7 +179,7 @@ const struct dc_protocol_ops dc_protocol_damped = {
 	.create = damped_create,
 	.destroy = damped_destroy,
 	.next = damped_next,
-	.step_to = damped_step_to,
+	.load_follows = "pull_speed",
 	.get_state = damped_get_state,
 	.set_state = damped_set_state,
 };

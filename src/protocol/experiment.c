@@ -134,6 +134,12 @@ int dc_experiment_next(struct dc_experiment *ex, struct dc_step *st, char *err)
 int dc_experiment_step_to(struct dc_experiment *ex, double d, struct dc_step *st, char *err)
 {
 	const int k = ex->next;
+	if (!ex->ops->step_to) {
+		snprintf(err, DC_ERRLEN, "a step to a chosen clamp height needs protocol = quasistatic "
+		         "(this experiment's is %s: its load follows %s)", ex->ops->name,
+		         ex->ops->load_follows);
+		return DC_EINVAL;
+	}
 	int rc = ex->ops->step_to(ex->proto, k, d, st, err);
 	if (rc == DC_OK)
 		ex->next = k + 1;

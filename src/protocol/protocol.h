@@ -38,8 +38,10 @@ struct dc_protocol_ops {
 	 * converge (row->converged = 0). */
 	int (*next)(void *state, int k, struct dc_step *row, char *err);
 	/* Computes step k at a load d chosen by the caller
-	 * (dc_experiment_step_to), or says why the protocol cannot. */
+	 * (dc_experiment_step_to); NULL: the protocol cannot, its load
+	 * following load_follows ("pull_speed"), which the refusal names. */
 	int (*step_to)(void *state, int k, double d, struct dc_step *row, char *err);
+	const char *load_follows;
 	/* The checkpoint's state beyond the path (v, f, md_step), NULL: none.
 	 * set_state takes what get_state gave. */
 	void (*get_state)(const void *state, struct dc_exp_state *s);
