@@ -824,10 +824,17 @@ static int late_at_default(const struct dc_params *p, int i, const char *val)
 {
 	if (strcmp(val, table[i].default_text) == 0)
 		return 1;
-	const struct dc_derivation *d = dc_derivation_of(i);
-	if (!d || table[i].type != DC_PARAM_DOUBLE)
+	if (table[i].type != DC_PARAM_DOUBLE)
 		return 0;
 	const double v = get_num(p, &table[i]);
+	/* a number's text differs from its default's ("0.0001" for "1e-4") */
+	char *end;
+	const double def = strtod(table[i].default_text, &end);
+	if (end != table[i].default_text && *end == '\0')
+		return v == def;
+	const struct dc_derivation *d = dc_derivation_of(i);
+	if (!d)
+		return 0;
 	if (d->applies && !d->applies(p))
 		return v == 0.0;
 	return v == d->value(p);

@@ -875,6 +875,17 @@ static void test_ini_round_trip(void **state)
 	assert_int_equal(dc_params_differs(&p, &q, dc_params_index("R_p")), 0);
 }
 
+/* a value's text equals its default's, as text or as a number ("0.0001"
+ * and "1e-4") */
+static int same_text_or_number(const char *val, const char *def)
+{
+	if (strcmp(val, def) == 0)
+		return 1;
+	char *ev, *ed;
+	const double v = strtod(val, &ev), d = strtod(def, &ed);
+	return ev != val && *ev == '\0' && ed != def && *ed == '\0' && v == d;
+}
+
 static void test_fingerprint(void **state)
 {
 	(void)state;
@@ -890,10 +901,24 @@ static void test_fingerprint(void **state)
 		snprintf(kv, sizeof kv, "\n%s=", dc_params_info(i)->key);
 		dc_params_format_value(&p, i, val, sizeof val);
 		int expect = dc_params_fingerprinted(i) &&
-		             !(dc_params_late(i) && strcmp(val, dc_params_info(i)->default_text) == 0);
+		             !(dc_params_late(i) && same_text_or_number(val, dc_params_info(i)->default_text));
 		if (expect != (strstr(a, kv) != NULL || strncmp(a, kv + 1, strlen(kv + 1)) == 0))
 			fail_msg("key '%s' is %sin the fingerprint", dc_params_info(i)->key,
 			         expect ? "not " : "");
+	}
+	/* at the defaults no late key is written, whatever the text of its
+	 * default ("1e-4" is printed "0.0001"): a run checkpointed before the
+	 * key existed keeps its fingerprint */
+	struct dc_params d;
+	char fd[DC_PARAMS_FINGERPRINT_LEN];
+	dc_params_defaults(&d);
+	assert_int_equal(dc_params_fingerprint(&d, fd, sizeof fd), DC_OK);
+	for (int i = 0; i < dc_params_count(); i++) {
+		char kv[80];
+		snprintf(kv, sizeof kv, "\n%s=", dc_params_info(i)->key);
+		if (dc_params_late(i) && strstr(fd, kv))
+			fail_msg("late key '%s' at its default is in the fingerprint",
+			         dc_params_info(i)->key);
 	}
 	/* a run made before `support` existed (the clamp) keeps its fingerprint */
 	assert_int_equal(dc_params_late(dc_params_index("support")), 1);
