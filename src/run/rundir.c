@@ -1140,6 +1140,15 @@ static void log_start(struct dc_rundir *r)
 	              s->bonds.n, s->trip.n, sup->n_fixed, sup->ops->held);
 	for (int k = 0; k < r->nnotes; k++)
 		dc_log_printf(r->log, "%s", r->notes[k]);
+	const struct dc_setup *su = dc_experiment_setup(r->ex);
+	const double rest = dc_setup_rest_fraction(su);
+	if (rest < 1.0)
+		say(r, "warning: the flat sheet reaches the circle where it meets the ring's lip "
+		    "(R_r + ring_lip + contact_radius = %.6g mm about the ring's centre, the sheet's "
+		    "centre %.3g mm off it) on %.0f %% of its circumference (R_p = %.6g mm, "
+		    "q0 = %.6g mm): elsewhere its edge alone meets the ring, and the cone analysis "
+		    "counts that arc as lifted from the start", su->ring.R_t,
+		    hypot(su->off[0], su->off[1]), 100.0 * rest, r->p.R_p, r->p.q0);
 }
 
 /* The steps left.  DC_OK at the last step, else as dc_rundir_run. */

@@ -59,6 +59,29 @@ void dc_setup_free(struct dc_setup *su)
 	su->x = NULL;
 }
 
+double dc_setup_rest_fraction(const struct dc_setup *su)
+{
+	const double R_t = su->ring.R_t;
+	int nbin = (int)ceil(2.0 * M_PI * R_t / su->p.q0);
+	if (nbin < 8)
+		nbin = 8;
+	char *reach = calloc((size_t)nbin, 1);
+	if (!reach)
+		return NAN;
+	for (int i = 0; i < su->sheet.n; i++) {
+		const double *xi = su->x + 3 * i;
+		if (hypot(xi[0], xi[1]) < R_t)
+			continue;
+		int b = (int)floor((atan2(xi[1], xi[0]) + M_PI) / (2.0 * M_PI) * nbin);
+		reach[b < 0 ? 0 : b >= nbin ? nbin - 1 : b] = 1;
+	}
+	int n = 0;
+	for (int b = 0; b < nbin; b++)
+		n += reach[b];
+	free(reach);
+	return (double)n / nbin;
+}
+
 void dc_setup_add_noise(const struct dc_setup *su, double *x)
 {
 	const struct dc_params *p = &su->p;

@@ -34,6 +34,14 @@ static inline void dc_setup_place(const struct dc_setup *su, int i, double z, do
 	xi[2] = z;
 }
 
+/* The fraction of the ring's circumference over which the flat sheet
+ * reaches the circle where it meets the ring's lip (radius R_t about the
+ * ring's centre): in each of the arcs of length about q0 of that circle,
+ * whether a particle lies at a radius >= R_t.  Where it does not, the sheet
+ * ends inside the ring's contact circle: it is held there by its edge
+ * only, and the gap profile sees that arc lifted on the flat sheet. */
+double dc_setup_rest_fraction(const struct dc_setup *su);
+
 /* Adds the initial out-of-plane noise (noise, seed) to the free particles
  * of x: the same draws for every run of one seed. */
 void dc_setup_add_noise(const struct dc_setup *su, double *x);

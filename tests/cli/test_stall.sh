@@ -30,6 +30,10 @@ check "the step converged: run exits 0 ($err)" [ "$status" -eq 0 ]
 check "steps.csv says converged" [ "$(last a/steps.csv converged)" = 1 ]
 res=$(last a/steps.csv residual)
 check "its residual $res N is below ftol = 1e-8 N" awk -v r="$res" 'BEGIN { exit !(r < 1e-8) }'
+# R_p = 4.21 ends inside the ring's contact circle (R_r + ring_lip +
+# contact_radius = 4.325 mm): the log says the flat sheet does not reach it
+check "the log warns that the flat sheet does not reach the ring's contact circle" \
+	grep -q "warning: the flat sheet reaches the circle where it meets the ring's lip" a/log.txt
 stable=$(last a/steps.csv stable)
 check "it is certified (stable = $stable, 0 or 1)" grep -qx '[01]' <<<"$stable"
 
