@@ -185,6 +185,37 @@ int dc_events_csv_write(const char *path, const struct dc_event *ev, int nev, ch
 	return dc_atomic_write(path, write_events, &c, err);
 }
 
+/* ---- barriers.csv ---------------------------------------------------------- */
+
+struct barriers_ctx {
+	const struct dc_barrier *b;
+	int nb;
+	const struct dc_step *rows;
+};
+
+static int write_barriers(FILE *f, const char *path, void *ctx, char *err)
+{
+	const struct barriers_ctx *c = ctx;
+	if (fputs("fold_step,step,d,eps,E_S,E_A,E_B,barrier_form,barrier_back,err_A,err_B\n", f) ==
+	    EOF)
+		return dc_io_errno(err, "cannot write", path);
+	for (int k = 0; k < c->nb; k++) {
+		const struct dc_barrier *q = &c->b[k];
+		if (fprintf(f, "%d,%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+		            q->fold_step, c->rows[q->row].step, q->d, q->eps, q->E_S, q->E_A, q->E_B,
+		            q->form, q->back, q->err_A, q->err_B) < 0)
+			return dc_io_errno(err, "cannot write", path);
+	}
+	return DC_OK;
+}
+
+int dc_barriers_csv_write(const char *path, const struct dc_barrier *b, int nb,
+                          const struct dc_step *rows, char *err)
+{
+	struct barriers_ctx c = { b, nb, rows };
+	return dc_atomic_write(path, write_barriers, &c, err);
+}
+
 /* ---- summary.json ---------------------------------------------------------- */
 
 void dc_run_verdict_from_rows(const struct dc_step *rows, int nrows,
@@ -202,6 +233,7 @@ void dc_run_verdict_from_rows(const struct dc_step *rows, int nrows,
 	v->hold_step = -1;
 	v->hold_eps = v->hold_time = v->hold_F_before = v->hold_F_after = NAN;
 	v->hold_change = NAN;
+	v->cont_cone.row = v->cont_cone.cone_row = -1;
 	if (nrows > 1 && rows[1].s > 0) {
 		v->cont_rows = rows;
 		v->cont_nrows = nrows;
@@ -225,55 +257,85 @@ static int add_int(cJSON *o, const char *key, long v, int known)
 	return cJSON_AddNumberToObject(o, key, (double)v) != NULL;
 }
 
-/* A row's total energy [mJ]. */
-static double row_energy(const struct dc_step *r)
-{
-	double e = 0.0;
-	for (int t = 0; t < DC_NTERMS; t++)
-		e += r->E[t];
-	return e;
-}
-
 /* The energy a snap from fold f to jump j released [mJ]: the fold's
  * energy less the new branch's at the fold's load, E_j - F_j (d_j - d_f)
  * (the jump is computed a little past the fold: to first order in that
  * step, dE/dd = F). */
 static double release(const struct dc_step *f, const struct dc_step *j)
 {
-	return row_energy(f) - (row_energy(j) - j->force * (j->d - f->d));
+	return dc_branch_energy(f) - (dc_branch_energy(j) - j->force * (j->d - f->d));
 }
 
-/* A fold row of a continuation, located or not. */
-static int is_fold(const struct dc_step *r)
+/* The object of a critical row r of the stable path (NULL: null) under
+ * key: F, eps, d, dd/ds and step (and the kind of point, with kinds). */
+static int add_critical(cJSON *c, const char *key, const struct dc_step *r,
+                        const char *kind, cJSON **out)
 {
-	return r->point == DC_CONT_FOLD || r->point == DC_CONT_FOLD_UNREFINED;
+	*out = NULL;
+	if (!r)
+		return cJSON_AddNullToObject(c, key) != NULL;
+	cJSON *j = cJSON_AddObjectToObject(c, key);
+	int ok = j != NULL;
+	ok = ok && (!kind || cJSON_AddStringToObject(j, "kind", kind) != NULL);
+	ok = ok && dc_json_add_num(j, "F", r->force);
+	ok = ok && dc_json_add_num(j, "eps", r->eps);
+	ok = ok && dc_json_add_num(j, "d", r->d);
+	ok = ok && dc_json_add_num(j, "dd_ds", r->dd_ds);
+	ok = ok && add_int(j, "step", r->step, 1);
+	*out = j;
+	return ok;
 }
 
-/* summary.json's "continuation": the first fold of the stable path (F_c
- * and eps_c from the fold, not the load grid), and each fold, bifurcation
- * and jump with the inertia either side and, for a jump, the energy the
- * snap released (release). */
-static int add_continuation(cJSON *o, const struct dc_step *rows, int nrows)
+/* The largest barrier_form and the smallest barrier_back over the
+ * barriers of fold row f (NAN where none is finite). */
+static void barrier_range(const struct dc_run_verdict *v, int f, double *form_max,
+                          double *back_min)
+{
+	*form_max = *back_min = NAN;
+	for (int k = 0; k < v->cont_nbarriers; k++) {
+		const struct dc_barrier *q = &v->cont_barriers[k];
+		if (q->fold != f)
+			continue;
+		if (isfinite(q->form) && !(q->form <= *form_max))
+			*form_max = q->form;
+		if (isfinite(q->back) && !(q->back >= *back_min))
+			*back_min = q->back;
+	}
+}
+
+/* summary.json's "continuation": the first fold of the stable path, the
+ * critical point of the first cone (F_c and eps_c from the fold, not the
+ * load grid), and each fold, bifurcation and jump with the inertia either
+ * side and, for a jump, the energy the snap released (release) and the
+ * range of its barriers (analysis/branches.h). */
+static int add_continuation(cJSON *o, const struct dc_run_verdict *v)
 {
 	static const char *const kinds[] = { "point", "fold", "bifurcation", "jump",
 	                                     "fold_unrefined" };
 	_Static_assert(sizeof kinds / sizeof kinds[0] == DC_CONT_POINT_KINDS,
 	               "kinds[] follows enum dc_cont_point");
+	const struct dc_step *rows = v->cont_rows;
+	const int nrows = v->cont_nrows;
 	cJSON *c = cJSON_AddObjectToObject(o, "continuation");
 	int ok = c != NULL, first = -1, nf = 0, nb = 0, nj = 0;
 	for (int k = 1; k < nrows; k++) {
-		nf += is_fold(&rows[k]);
+		nf += dc_branch_is_fold(&rows[k]);
 		nb += rows[k].point == DC_CONT_BIFURCATION;
 		nj += rows[k].point == DC_CONT_JUMP;
-		if (first < 0 && is_fold(&rows[k]) && rows[k - 1].n_neg == 0)
+		if (first < 0 && dc_branch_is_fold(&rows[k]) && rows[k - 1].n_neg == 0)
 			first = k;
 	}
-	const struct dc_step *f = first >= 0 ? &rows[first] : NULL;
-	ok = ok && dc_json_add_num(c, "F_c_fold", f ? f->force : NAN);
-	ok = ok && dc_json_add_num(c, "eps_c_fold", f ? f->eps : NAN);
-	ok = ok && dc_json_add_num(c, "d_c_fold", f ? f->d : NAN);
-	ok = ok && dc_json_add_num(c, "dd_ds_fold", f ? f->dd_ds : NAN);
-	ok = ok && add_int(c, "fold_step", f ? f->step : 0, f != NULL);
+	cJSON *j;
+	ok = ok && add_critical(c, "first_fold", first >= 0 ? &rows[first] : NULL, NULL, &j);
+	const struct dc_cone_fold *cf = &v->cont_cone;
+	const struct dc_step *cr = cf->row >= 0 ? &rows[cf->row] : NULL;
+	ok = ok && add_critical(c, "first_cone_fold", cr,
+	                        cr ? kinds[cr->point >= 0 && cr->point < DC_CONT_POINT_KINDS
+	                                   ? cr->point : 0] : NULL, &j);
+	if (ok && j) {
+		ok = add_int(j, "cone_step", rows[cf->cone_row].step, 1);
+		ok = ok && add_int(j, "n_cones", cf->n_cones, 1);
+	}
 	ok = ok && add_int(c, "n_folds", nf, 1);
 	ok = ok && add_int(c, "n_bifurcations", nb, 1);
 	ok = ok && add_int(c, "n_jumps", nj, 1);
@@ -285,7 +347,7 @@ static int add_continuation(cJSON *o, const struct dc_step *rows, int nrows)
 		const struct dc_step *r = &rows[k];
 		if (r->point == DC_CONT_REGULAR)
 			continue;
-		cJSON *j = cJSON_CreateObject();
+		j = cJSON_CreateObject();
 		ok = j && cJSON_AddItemToArray(arr, j);
 		const int kind = r->point >= 0 && r->point < DC_CONT_POINT_KINDS ? r->point : 0;
 		ok = ok && cJSON_AddStringToObject(j, "kind", kinds[kind]) != NULL;
@@ -295,14 +357,19 @@ static int add_continuation(cJSON *o, const struct dc_step *rows, int nrows)
 		ok = ok && dc_json_add_num(j, "eps", r->eps);
 		ok = ok && dc_json_add_num(j, "force", r->force);
 		ok = ok && dc_json_add_num(j, "dd_ds", r->dd_ds);
-		ok = ok && dc_json_add_num(j, "E", row_energy(r));
+		ok = ok && dc_json_add_num(j, "E", dc_branch_energy(r));
 		ok = ok && add_int(j, "n_neg_before", rows[k - 1].n_neg, 1);
 		ok = ok && add_int(j, "n_neg_after", k + 1 < nrows ? rows[k + 1].n_neg : 0,
 		                   k + 1 < nrows);
-		const int stable_fold = is_fold(r) && rows[k - 1].n_neg == 0;
-		if (r->point == DC_CONT_JUMP)
+		const int stable_fold = dc_branch_is_fold(r) && rows[k - 1].n_neg == 0;
+		if (r->point == DC_CONT_JUMP) {
+			double form_max, back_min;
+			barrier_range(v, last_fold, &form_max, &back_min);
 			ok = ok && dc_json_add_num(j, "energy_release",
 			                           last_fold >= 0 ? release(&rows[last_fold], r) : NAN);
+			ok = ok && dc_json_add_num(j, "barrier_form_max", form_max);
+			ok = ok && dc_json_add_num(j, "barrier_back_min", back_min);
+		}
 		if (stable_fold)
 			last_fold = k;
 	}
@@ -370,7 +437,7 @@ int dc_summary_json_write(const char *path, const struct dc_summary *s,
 		}
 	}
 	if (v && v->cont_rows)
-		ok = ok && add_continuation(o, v->cont_rows, v->cont_nrows);
+		ok = ok && add_continuation(o, v);
 	ok = ok && (!pv || dc_provenance_json_add(o, pv));
 	if (!ok) {
 		cJSON_Delete(o);

@@ -9,6 +9,7 @@
 #include "dcone/dcone.h"
 #include "dcone/experiment.h"
 #include "dcone/observe.h"
+#include "analysis/branches.h"
 
 /*
  * src/io/observables.c; docs/output.md describes every column.
@@ -33,6 +34,14 @@ int dc_cones_csv_read(const char *path, int max_rows, struct dc_cone_row **rows,
  *   step,eps,force_before,force_after,n_before,n_cones,n_new,centre,theta_c */
 int dc_events_csv_write(const char *path, const struct dc_event *ev, int nev, char *err);
 
+static const char dc_barriers_csv[] = "barriers.csv";
+/* barriers.csv (protocol = continuation): one line per row of each
+ * unstable segment followed from a fold of the stable path,
+ *   fold_step,step,d,eps,E_S,E_A,E_B,barrier_form,barrier_back,err_A,err_B
+ * (analysis/branches.h), %.17g, nan where a branch does not span d. */
+int dc_barriers_csv_write(const char *path, const struct dc_barrier *b, int nb,
+                          const struct dc_step *rows, char *err);
+
 /* The convergence verdict of a run, from its rows. */
 struct dc_run_verdict {
 	int steps, converged_steps, all_converged;
@@ -50,6 +59,12 @@ struct dc_run_verdict {
 	 * summary.json lists (docs/output.md) */
 	const struct dc_step *cont_rows;
 	int cont_nrows;
+	/* what analysis/branches.h reads from them, filled by the caller
+	 * (dc_obs_out_write_tables; row -1 and none when not): the critical
+	 * point of the first cone and the energy barriers of the snaps */
+	struct dc_cone_fold cont_cone;
+	const struct dc_barrier *cont_barriers;
+	int cont_nbarriers;
 };
 void dc_run_verdict_from_rows(const struct dc_step *rows, int nrows,
                               struct dc_run_verdict *v);

@@ -47,6 +47,7 @@ static const struct dc_out_name table_file[] = {
 	{ "cones.csv", "", 0 },
 	{ "events.csv", "", 0 },
 	{ "summary.json", "", 0 },
+	{ dc_barriers_csv, "", 0 },
 };
 static const char profiles_dir[] = "profiles", figures_dir[] = "figures";
 
@@ -171,6 +172,50 @@ int dc_obs_out_write_profiles(struct dc_obs_out *o, const char *dir, int step, c
 	return dc_profile_radial_write(path, o->nr, o->r, NRAY, o->z_rad, err);
 }
 
+/* A continuation's rows (v's): each row's n_cones from the series, the
+ * critical point of the first cone and the barriers into v (*bar
+ * malloc'd), barriers.csv, and each event within the snap from a critical
+ * point of the stable path given that point's eps and force (the event's
+ * eps and force_before: where the branch it left ends, not the end of the
+ * unstable segment). */
+static int cont_tables(const struct dc_obs_out *o, const char *dir, const struct dc_step *rows,
+                       int nrows, struct dc_event *ev, int nev, struct dc_run_verdict *v,
+                       struct dc_barrier **bar, char *err)
+{
+	const struct dc_obs_series *s = &o->ser;
+	const size_t n = (size_t)(nrows > 0 ? nrows : 1);
+	int *nc = malloc(n * sizeof *nc);
+	*bar = malloc(n * sizeof **bar);
+	if (!nc || !*bar) {
+		free(nc);
+		snprintf(err, DC_ERRLEN, "out of memory for the branches of %d rows", nrows);
+		return DC_ENOMEM;
+	}
+	/* the series holds the rows' steps in order (every row is observed) */
+	for (int k = 0, i = 0; k < nrows; k++) {
+		while (i < s->n && s->step[i] < rows[k].step)
+			i++;
+		nc[k] = i < s->n && s->step[i] == rows[k].step ? s->n_cones[i] : -1;
+	}
+	dc_branch_first_cone(rows, nrows, nc, &v->cont_cone);
+	free(nc);
+	v->cont_nbarriers = dc_branch_barriers(rows, nrows, *bar);
+	v->cont_barriers = *bar;
+	for (int e = 0; e < nev; e++)
+		for (int k = 0; k < nrows; k++)
+			if (rows[k].step == ev[e].step) {
+				const int c = dc_branch_critical_of(rows, nrows, k);
+				if (c >= 0) {
+					ev[e].eps = rows[c].eps;
+					ev[e].force_before = rows[c].force;
+				}
+				break;
+			}
+	char path[4300];
+	snprintf(path, sizeof path, "%s/%s", dir, dc_barriers_csv);
+	return dc_barriers_csv_write(path, *bar, v->cont_nbarriers, rows, err);
+}
+
 int dc_obs_out_write_tables(struct dc_obs_out *o, const char *dir, const struct dc_step *rows,
                             int nrows, const struct dc_provenance *pv,
                             struct dc_summary *sum_out, char *err)
@@ -195,16 +240,22 @@ int dc_obs_out_write_tables(struct dc_obs_out *o, const char *dir, const struct 
 		for (int j = 0; j < nrows; j++)
 			if (rows[j].step == ev[k].step)
 				ev[k].eps_unstable = rows[j].eps_unstable;
+	struct dc_barrier *bar = NULL;
+	if (rows) {
+		dc_run_verdict_from_rows(rows, nrows, &v);
+		if (v.cont_rows)
+			rc = cont_tables(o, dir, rows, nrows, ev, nev, &v, &bar, err);
+	}
 	snprintf(path, sizeof path, "%s/events.csv", dir);
-	rc = dc_events_csv_write(path, ev, nev, err);
+	if (rc == DC_OK)
+		rc = dc_events_csv_write(path, ev, nev, err);
 	if (rc == DC_OK) {
-		if (rows)
-			dc_run_verdict_from_rows(rows, nrows, &v);
 		snprintf(path, sizeof path, "%s/summary.json", dir);
 		rc = dc_summary_json_write(path, &sum, ev, nev, rows ? &v : NULL, pv, err);
 	}
 	if (sum_out)
 		*sum_out = sum;
+	free(bar);
 	free(ev);
 	return rc;
 }
@@ -557,7 +608,7 @@ static int clear_figures(const char *dir, const char *fsub, dc_kept_fn kept, voi
 int dc_obs_out_clear(const char *dir, const char *sub, const struct dc_out_name *more,
                      int nmore, const char *const *skip, dc_kept_fn kept, void *ctx, char *err)
 {
-	enum { NTAB = sizeof table_file / sizeof table_file[0], NMAX = NTAB + 8, NSKIP = 16 };
+	enum { NTAB = sizeof table_file / sizeof table_file[0], NMAX = NTAB + 12, NSKIP = 16 };
 	struct dc_out_name names[NMAX];
 	const char *skip_all[NSKIP] = { profiles_dir, figures_dir };
 	char psub[600], fsub[600];

@@ -88,7 +88,7 @@ int dc_obs_out_write_figures(struct dc_obs_out *o, const char *dir, const struct
 
 /* Removes what dcone writes into an analysis directory, or the observables'
  * part of a run directory: in DIR/SUB (SUB NULL: DIR) cones.csv,
- * events.csv, summary.json and more[nmore] (the caller's own files), and
+ * events.csv, summary.json, barriers.csv and more[nmore] (the caller's own files), and
  * dcone's files in profiles/ and figures/, by the rules of dc_out_clear
  * (io.h): nothing through a symbolic link, anything else passed to kept,
  * but DIR/SUB's entries named in skip (NULL-terminated, may be NULL). */

@@ -35,7 +35,7 @@
 /* The files a run writes, relative to DIR: paths are built from this list
  * and mode FORCE clears exactly these (and the numbered files below). */
 enum run_file { RF_CASE, RF_JSON, RF_STEPS, RF_CHECKPOINT, RF_LOG, RF_CONES, RF_EVENTS,
-                RF_SUMMARY, RF_COUNT };
+                RF_SUMMARY, RF_BARRIERS, RF_COUNT };
 static const char *const run_files[RF_COUNT] = {
 	[RF_CASE] = "case.ini",
 	[RF_JSON] = "params.json",
@@ -45,6 +45,7 @@ static const char *const run_files[RF_COUNT] = {
 	[RF_CONES] = "cones.csv",
 	[RF_EVENTS] = "events.csv",
 	[RF_SUMMARY] = "summary.json",
+	[RF_BARRIERS] = dc_barriers_csv,   /* protocol = continuation */
 };
 /* The files the checkpoint holds a copy of, as they were when it
  * committed its step: what a resume reads the observables back from. */

@@ -26,7 +26,11 @@
  *   is the one the quasi-static run reaches at the same load: their
  *   positions within (|g_c|_2 + |g_q|_2) / lambda_min, the distance of
  *   two points with these forces from one minimum whose Hessian's
- *   smallest eigenvalue is lambda_min (a certified lower bound there). */
+ *   smallest eigenvalue is lambda_min (a certified lower bound there).
+ * - The branches of the path (analysis/branches.h): the critical point of
+ *   the first cone on a sheet whose first cone comes from a snap, and the
+ *   energy barrier along the unstable segment of the first fold (the
+ *   tests' own comments give the bounds). */
 #include <float.h>
 #include <math.h>
 #include <setjmp.h>
@@ -40,12 +44,15 @@
 
 #include "dcone/dcone.h"
 #include "dcone/experiment.h"
+#include "dcone/observe.h"
 #include "dcone/params.h"
+#include "analysis/branches.h"
 #include "linalg/bordered.h"
 #include "linalg/hessian.h"
 #include "linalg/whole.h"
 #include "model/model.h"
 #include "protocol/protocol.h"
+#include "setup/setup.h"
 
 #include "smallcase.h"
 
@@ -412,6 +419,190 @@ static void test_fold_small_sheet(void **state)
 	free(xj);
 }
 
+/* The rows of a continuation of the small case with R_c, bend_factor,
+ * eps_max and steps (its parameters into p; every row converged), and
+ * (n_cones not NULL) each row's count of major cones as the run's
+ * observer reads it; *nrows their count, rows malloc'd. */
+static struct dc_step *run_path(struct dc_params *p, double R_c, double bend, double eps_max,
+                                int steps, int **n_cones, int *nrows)
+{
+	char err[DC_ERRLEN];
+	tu_small_case(p);
+	p->R_c = R_c;
+	p->bend_factor = bend;
+	p->eps_max = eps_max;
+	p->steps = steps;
+	p->protocol = DC_PROTOCOL_CONTINUATION;
+	tu_params_resolve(p);
+	struct dc_experiment *ex;
+	assert_int_equal(dc_experiment_create(&ex, p, err), DC_OK);
+	const int last = dc_experiment_last_step(p);
+	struct dc_step *rows = calloc((size_t)last + 1, sizeof *rows);
+	assert_non_null(rows);
+	const struct dc_setup *su = dc_experiment_setup(ex);
+	struct dc_observer ob;
+	static struct dc_cone cone[DC_OBS_CONE_CAP];
+	if (n_cones) {
+		const struct dc_observe_opts oo = { p->cone_touch, p->cone_angle };
+		assert_int_equal(dc_observer_init(&ob, &su->sheet, &su->ring, &oo, err), DC_OK);
+		*n_cones = calloc((size_t)last + 1, sizeof **n_cones);
+		assert_non_null(*n_cones);
+	}
+	int n = 0;
+	while (dc_experiment_next_index(ex) <= last) {
+		assert_int_equal(dc_experiment_next(ex, &rows[n], err), DC_OK);
+		assert_true(rows[n].converged);
+		if (n_cones) {
+			struct dc_step_obs so;
+			assert_int_equal(dc_observe(&ob, dc_experiment_positions(ex), &so, cone, err),
+			                 DC_OK);
+			(*n_cones)[n] = so.n_cones;
+		}
+		n++;
+	}
+	if (n_cones)
+		dc_observer_free(&ob);
+	dc_experiment_destroy(ex);
+	*nrows = n;
+	return rows;
+}
+
+/* The critical point of the first cone (analysis/branches.h) on a small
+ * sheet whose first cone comes from a snap: the small case with R_c = 2.5
+ * and bend_factor = 0.15 (a thinner sheet's ratio of bending to
+ * stretching on the same lattice), whose stable path folds at eps 0.0797
+ * and jumps onto a branch with one cone.  The fold lies at a fold row of
+ * the stable path (n_neg 0 before it), the first row with a cone after
+ * it, within the snap (the unstable segment or the jump), and the
+ * point's F, eps and d are the fold row's. */
+static void test_first_cone_fold(void **state)
+{
+	(void)state;
+	struct dc_params p;
+	int nrows, *nc;
+	struct dc_step *rows = run_path(&p, 2.5, 0.15, 0.085, 17, &nc, &nrows);
+	struct dc_cone_fold cf;
+	dc_branch_first_cone(rows, nrows, nc, &cf);
+	assert_true(cf.cone_row > 0);
+	assert_true(cf.row > 0);
+	const struct dc_step *fo = &rows[cf.row], *co = &rows[cf.cone_row];
+	print_message("  first cone: row %d (eps %.6g, %d cones, n_neg %d) after the fold at row "
+	              "%d: eps %.6g, F %.6g N, dd/ds %.3g\n", cf.cone_row, co->eps, cf.n_cones,
+	              co->n_neg, cf.row, fo->eps, fo->force, fo->dd_ds);
+	assert_true(dc_branch_is_fold(fo));
+	assert_int_equal(rows[cf.row - 1].n_neg, 0);
+	assert_true(cf.cone_row > cf.row);
+	assert_true(cf.cone_row <= dc_branch_rejoin(rows, nrows, cf.row));
+	for (int k = 0; k < cf.cone_row; k++)
+		assert_int_equal(nc[k], 0);
+	assert_int_equal(cf.n_cones, nc[cf.cone_row]);
+	/* the event at the first cone takes the fold's eps and force */
+	assert_int_equal(dc_branch_critical_of(rows, nrows, cf.cone_row), cf.row);
+	free(rows);
+	free(nc);
+}
+
+/* The energy barrier along the unstable segment S that follows the first
+ * fold of the stable path on the small sheet of test_fold_small_sheet
+ * (to eps 0.08, past its jump).  Every row's energy is a sum of ne
+ * positive contributions (bonds, triplets, contacts), rounded within
+ * ne DBL_EPSILON |E| (rnd).
+ * - Energy and force agree along S: dE/dd = F (the support's force), so
+ *   E_{k+1} - E_k is the trapezoid (F_k + F_{k+1}) (d_{k+1} - d_k) / 2
+ *   within its error |dd|^3 |F''| / 12, F'' |dd| estimated by the change
+ *   of F's secant slope from the neighbouring interval (tolerance
+ *   |dd|^2 w / 4, three times that), and rounding.
+ * - barrier_form >= 0 within E_A's interpolation bound err_A and rnd;
+ *   it vanishes at the fold: |barrier_form(d)| <= (d_f - d) (F_max -
+ *   F_min) + err_A, F_max and F_min the extremes of the force over the
+ *   rows of A and S between d and d_f (the barrier is the integral of
+ *   F_A - F_S from d to d_f); and it grows as d decreases away from
+ *   the fold, within both rows' bounds. */
+static void test_barriers_small_sheet(void **state)
+{
+	(void)state;
+	struct dc_params p;
+	int nrows;
+	struct dc_step *rows = run_path(&p, 2.0, 1.0, 0.08, 16, NULL, &nrows);
+	struct dc_barrier *b = malloc((size_t)nrows * sizeof *b);
+	assert_non_null(b);
+	const int nb = dc_branch_barriers(rows, nrows, b);
+	assert_true(nb > 3);
+	const int f = b[0].fold;
+	assert_true(dc_branch_is_critical(rows, f));
+	char err[DC_ERRLEN];
+	struct dc_setup su;
+	assert_int_equal(dc_setup_build(&su, &p, err), DC_OK);
+	const double ne = su.sheet.bonds.n + su.sheet.trip.n + su.sheet.n;
+	dc_setup_free(&su);
+	const double df = rows[f].d, Ff = rows[f].force;
+	int a0 = f;
+	while (a0 > 0 && rows[a0 - 1].n_neg == 0)
+		a0--;
+	int checked = 0, grown = 0;
+	double prev = NAN, prev_tol = NAN, prev_d = NAN, bmax = 0.0;
+	for (int q = 0; q < nb && b[q].fold == f; q++) {
+		const struct dc_barrier *r = &b[q];
+		const int k = r->row;
+		assert_true(rows[k].n_neg >= 1);
+		/* dE/dd = F from row k to k + 1 along S */
+		if (q + 1 < nb && b[q + 1].fold == f) {
+			const int k1 = b[q + 1].row;
+			const double dd = rows[k1].d - rows[k].d;
+			const double dE = dc_branch_energy(&rows[k1]) - dc_branch_energy(&rows[k]);
+			const double trap = 0.5 * (rows[k].force + rows[k1].force) * dd;
+			const double s0 = (rows[k1].force - rows[k].force) / dd;
+			double w = 0.0;
+			if (q > 0 && b[q - 1].fold == f) {
+				const int km = b[q - 1].row;
+				w = fmax(w, fabs(s0 - (rows[k].force - rows[km].force) / (rows[k].d - rows[km].d)));
+			}
+			if (q + 2 < nb && b[q + 2].fold == f) {
+				const int k2 = b[q + 2].row;
+				w = fmax(w, fabs((rows[k2].force - rows[k1].force) / (rows[k2].d - rows[k1].d) - s0));
+			}
+			const double rnd = ne * DBL_EPSILON * (dc_branch_energy(&rows[k]) +
+			                                       dc_branch_energy(&rows[k1]));
+			const double tol = dd * dd * w / 4.0 + rnd;
+			if (!(fabs(dE - trap) <= tol))
+				fail_msg("rows %d-%d: dE %.6g mJ, trapezoid of F %.6g mJ (diff %.3g, tol %.3g)",
+				         k, k1, dE, trap, dE - trap, tol);
+		}
+		if (!isfinite(r->form))
+			continue;
+		checked++;
+		const double tol = r->err_A + ne * DBL_EPSILON * (r->E_S + r->E_A);
+		assert_true(r->form >= -tol);
+		double Fmin = Ff, Fmax = Ff;
+		for (int i = a0; i <= f; i++)
+			if (rows[i].d >= r->d || (i + 1 <= f && rows[i + 1].d >= r->d)) {
+				Fmin = fmin(Fmin, rows[i].force);
+				Fmax = fmax(Fmax, rows[i].force);
+			}
+		for (int i = f + 1; i <= k; i++) {
+			Fmin = fmin(Fmin, rows[i].force);
+			Fmax = fmax(Fmax, rows[i].force);
+		}
+		if (!(fabs(r->form) <= (df - r->d) * (Fmax - Fmin) + tol))
+			fail_msg("row %d (d_f - d = %.3g mm): barrier %.3g mJ above (d_f - d) (F_max - "
+			         "F_min) = %.3g mJ", k, df - r->d, r->form, (df - r->d) * (Fmax - Fmin));
+		if (isfinite(prev) && r->d < prev_d) {
+			assert_true(r->form >= prev - tol - prev_tol);
+			grown++;
+		}
+		prev = r->form;
+		prev_tol = tol;
+		prev_d = r->d;
+		bmax = fmax(bmax, r->form);
+	}
+	print_message("  fold at row %d (d %.9g mm): %d rows of S with a barrier, largest %.3g mJ "
+	              "at d %.9g mm\n", f, df, checked, bmax, prev_d);
+	assert_true(checked > 3 && grown > 2);
+	assert_true(bmax > 0.0);
+	free(b);
+	free(rows);
+}
+
 /* What the protocol does not support it refuses, naming the key. */
 static void test_refusals(void **state)
 {
@@ -486,6 +677,8 @@ int main(void)
 		cmocka_unit_test(test_refusals),
 		cmocka_unit_test(test_load_derivative_clamp),
 		cmocka_unit_test(test_fold_small_sheet),
+		cmocka_unit_test(test_first_cone_fold),
+		cmocka_unit_test(test_barriers_small_sheet),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
