@@ -43,6 +43,8 @@ enum dc_support_kind { DC_SUPPORT_CLAMP = 0, DC_SUPPORT_PIN = 1, DC_SUPPORT_INDE
 enum dc_protocol { DC_PROTOCOL_QUASISTATIC = 0, DC_PROTOCOL_DAMPED = 1, DC_PROTOCOL_CONTINUATION = 2 };
 /* The ring's contact law (terms/forces.h). */
 enum dc_contact_law { DC_CONTACT_HOOKE = 0, DC_CONTACT_HERTZ = 1 };
+/* The ring's model (terms/ring.c, terms/ring_particles.c). */
+enum dc_ring_model { DC_RING_TORUS = 0, DC_RING_PARTICLES = 1 };
 /* The cones' angles (dc_ring_gap_profile, dcone/analysis.h). */
 enum dc_cone_angle { DC_CONE_ANGLE_RING = 0, DC_CONE_ANGLE_SHEET = 1 };
 

@@ -64,6 +64,11 @@ X(DOUBLE, contact_k, "N/mm | N/mm^1.5", "auto", SCALE, NULL,
   "ring contact stiffness (N/mm for hooke, N/mm^1.5 for hertz)")
 X(DOUBLE, contact_ramp, "mm", "auto", NONNEG, NULL,
   "hooke: the stiffness ramps from 0 to contact_k over this penetration (0 = auto)")
+X(ENUM, ring_model, "-", "torus", NAME, ring_model_names,
+  "the ring: torus (the distance to its centre-line) or particles (fixed particles on "
+  "the centre-line, each pushing the sheet by the contact law of its own distance)")
+X(DOUBLE, ring_spacing, "mm", "auto", SCALE, NULL,
+  "ring_model = particles: arc spacing of the ring's particles along the centre-line")
 /* self-contact (docs/model.md, "Self-contact"); the law, stiffness and ramp
  * are the ring's */
 X(ENUM, self_contact, "-", "off", NAME, off_on_names,

@@ -39,6 +39,9 @@ struct data_ctx {
 	const double *x;
 	double mass;
 	const double *box;
+	/* the fixed atoms of a term (type 3: the ring's particles), or none */
+	const struct dc_term *extra;
+	int n_extra;
 };
 
 static int write_data(FILE *f, const char *path, void *ctx, char *err)
@@ -52,16 +55,24 @@ static int write_data(FILE *f, const char *path, void *ctx, char *err)
 	fprintf(f, "LAMMPS data file: dcone sheet, %d particles, %d bonds, %d triplets, "
 	        "%d %s (dcone %s)\n\n", s->n, s->bonds.n, s->trip.n, sup->n_fixed,
 	        sup->ops->held, dc_version());
-	fprintf(f, "%d atoms\n2 atom types\n%d bonds\n1 bond types\n%d angles\n"
-	        "1 angle types\n\n", s->n, s->bonds.n, s->trip.n);
+	fprintf(f, "%d atoms\n%d atom types\n%d bonds\n1 bond types\n%d angles\n"
+	        "1 angle types\n\n", s->n + c->n_extra, c->n_extra > 0 ? 3 : 2, s->bonds.n,
+	        s->trip.n);
 	fprintf(f, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\n",
 	        c->box[0], c->box[1], c->box[2], c->box[3], c->box[4], c->box[5]);
-	fprintf(f, "Masses\n\n1 %.17g # free\n2 %.17g # %s\n\n", c->mass, c->mass,
+	fprintf(f, "Masses\n\n1 %.17g # free\n2 %.17g # %s\n", c->mass, c->mass,
 	        sup->ops->held);
-	fprintf(f, "Atoms # angle\n\n");
+	if (c->n_extra > 0)
+		fprintf(f, "3 %.17g # the ring's particles (fixed)\n", c->mass);
+	fprintf(f, "\nAtoms # angle\n\n");
 	for (int i = 0; i < s->n; i++)
 		fprintf(f, "%d 1 %d %.17g %.17g %.17g\n", i + 1, sup->fixed[i] ? 2 : 1,
 		        c->x[3 * i], c->x[3 * i + 1], c->x[3 * i + 2]);
+	for (int j = 0; j < c->n_extra; j++) {
+		double p[3];
+		c->extra->ops->lammps_atoms(c->extra->data, j, p);
+		fprintf(f, "%d 0 3 %.17g %.17g %.17g\n", s->n + j + 1, p[0], p[1], p[2]);
+	}
 	fprintf(f, "\nBonds\n\n");
 	for (int b = 0; b < s->bonds.n; b++)
 		fprintf(f, "%d 1 %d %d\n", b + 1, s->bonds.ij[2 * b] + 1, s->bonds.ij[2 * b + 1] + 1);
@@ -72,9 +83,21 @@ static int write_data(FILE *f, const char *path, void *ctx, char *err)
 	return DC_OK;
 }
 
+/* The data file with the fixed atoms of term t (NULL: none). */
+static int write_data_atoms(const char *path, const struct dc_support *sup,
+                            const double *x, double mass, const double box[6],
+                            const struct dc_term *t, char *err);
+
 int dc_lammps_write_data(const char *path, const struct dc_support *sup,
                          const double *x, double mass, const double box[6],
                          char *err)
+{
+	return write_data_atoms(path, sup, x, mass, box, NULL, err);
+}
+
+static int write_data_atoms(const char *path, const struct dc_support *sup,
+                            const double *x, double mass, const double box[6],
+                            const struct dc_term *t, char *err)
 {
 	const struct dc_sheet *s = sup->sheet;
 	for (int i = 0; i < 3 * s->n; i++) {
@@ -90,7 +113,18 @@ int dc_lammps_write_data(const char *path, const struct dc_support *sup,
 		snprintf(err, DC_ERRLEN, "cannot write %.300s: mass = %g g must be > 0", path, mass);
 		return DC_EINVAL;
 	}
-	struct data_ctx c = { sup, x, mass, box };
+	struct data_ctx c = { sup, x, mass, box, t, t ? t->ops->lammps_atoms(t->data, -1, NULL) : 0 };
+	for (int j = 0; j < c.n_extra; j++) {
+		double p[3];
+		t->ops->lammps_atoms(t->data, j, p);
+		for (int a = 0; a < 3; a++)
+			if (!(p[a] >= box[2 * a] && p[a] <= box[2 * a + 1])) {
+				snprintf(err, DC_ERRLEN, "cannot write %.300s: coordinate %c of the "
+				         "ring's particle %d (%.6g mm) is not inside the box [%.6g, %.6g]",
+				         path, "xyz"[a], j, p[a], box[2 * a], box[2 * a + 1]);
+				return DC_EINVAL;
+			}
+	}
 	return dc_atomic_write(path, write_data, &c, err);
 }
 
@@ -186,6 +220,10 @@ struct deck_ctx {
 	struct dc_term t[DC_NTERMS];
 	int nt;
 	unsigned char on[DC_NTERMS];
+	const struct dc_term_ops *ops[DC_NTERMS];  /* each slot's bound table (or the
+	                                              registry's where off) */
+	int extra_atoms;       /* a term's fixed atoms are in the data file: the
+	                          sheet's atoms are the group sheet (@A), not all */
 };
 
 /* "variable NAME index VALUE   # comment" with aligned columns. */
@@ -208,7 +246,9 @@ static void var_s(FILE *f, const char *name, const char *v, const char *comment)
 
 /* The deck's lines: a line that begins with ?g is written only for a
  * support that holds atoms (its group, moved), ?i only for one that holds
- * none (the indenter: the load is the variable d); @G the support's group
+ * none (the indenter: the load is the variable d), ?t only without a term's
+ * atoms (the torus), ?p only with them (the ring's particles; @A the sheet's
+ * group: all, or sheet beside the ring's atoms); @G the support's group
  * (its name: clamp), and the
  * energy terms: @E their columns (E_stretch
  * E_bend ...), @$ the values of those columns in a print, @Q the LAMMPS
@@ -216,10 +256,11 @@ static void var_s(FILE *f, const char *name, const char *v, const char *comment)
  * is off in this experiment (on[k] = 0: not bound, as the ring's contact
  * without a ring or an optional force not asked for) keeps its column,
  * as in steps.csv, as a variable equal to 0. */
-static void put_terms(FILE *f, char what, const unsigned char *on)
+static void put_terms(FILE *f, char what, const struct deck_ctx *dc)
 {
+	const unsigned char *on = dc->on;
 	for (int k = 0; k < DC_NTERMS; k++) {
-		const struct dc_term_ops *o = dc_term_registry[k];
+		const struct dc_term_ops *o = dc->ops[k];
 		const char *sep = k ? " " : "";
 		if (what == 'E')
 			fprintf(f, "%sE_%s", sep, o->name);
@@ -237,7 +278,6 @@ static void put_terms(FILE *f, char what, const unsigned char *on)
 
 static void lines(FILE *f, const char *const *text, const struct deck_ctx *dc)
 {
-	const unsigned char *on = dc->on;
 	/* a support that holds atoms is moved as their group; one that holds
 	 * none (the indenter, a term of its own) follows the load variable d */
 	const int group = dc->sup->n_fixed > 0;
@@ -248,15 +288,23 @@ static void lines(FILE *f, const char *const *text, const struct deck_ctx *dc)
 				continue;
 			line += 2;
 		}
+		if (line[0] == '?' && (line[1] == 't' || line[1] == 'p')) {
+			if ((line[1] == 'p') != dc->extra_atoms)
+				continue;
+			line += 2;
+		}
 		if (strcmp(line, "@V") == 0) {
-			put_terms(f, 'V', on);
+			put_terms(f, 'V', dc);
 			continue;
 		}
 		for (const char *c = line; *c; c++) {
 			if (c[0] == '@' && (c[1] == 'E' || c[1] == '$' || c[1] == 'Q'))
-				put_terms(f, *++c, on);
+				put_terms(f, *++c, dc);
 			else if (c[0] == '@' && c[1] == 'G') {
 				fputs(dc->sup->ops->name, f);
+				c++;
+			} else if (c[0] == '@' && c[1] == 'A') {
+				fputs(dc->extra_atoms ? "sheet" : "all", f);
 				c++;
 			} else
 				fputc(*c, f);
@@ -285,12 +333,17 @@ static const char *const deck_usage[] = {
 	"#                        (LAMMPS's harmonic has no 1/2, nor has Eq. 1)",
 	"#   angle_style cosine   E = K_angle (1 + cos theta), K_angle = bend_factor E h^3/(8 sqrt 3)",
 	"#                        one angle per collinear triplet, the middle particle second",
-	"#   no pair style: the sheet does not touch itself (as in dcone); ghost atoms for",
-	"#   the bonds come from comm_modify cutoff",
-	"#   ring: dcone's rigid torus about the z axis (centre-line radius R_t at height",
-	"#   z_t, reach = ring_lip + contact_radius), applied by fix addforce with",
-	"#   atom-style variables that evaluate dcone's contact law; its energy is the",
-	"#   fix's energy (fix_modify energy yes), so minimize and pe include it",
+	"?t#   no pair style: the sheet does not touch itself (as in dcone); ghost atoms for",
+	"?t#   the bonds come from comm_modify cutoff",
+	"?t#   ring: dcone's rigid torus about the z axis (centre-line radius R_t at height",
+	"?t#   z_t, reach = ring_lip + contact_radius), applied by fix addforce with",
+	"?t#   atom-style variables that evaluate dcone's contact law; its energy is the",
+	"?t#   fix's energy (fix_modify energy yes), so minimize and pe include it",
+	"?p#   the sheet does not touch itself (as in dcone): sheet-sheet pairs are",
+	"?p#   excluded; ghost atoms for the bonds come from comm_modify cutoff",
+	"?p#   ring: dcone's ring_model = particles, fixed atoms of type 3 on the torus's",
+	"?p#   centre-line (radius R_t at height z_t), each pushing a sheet atom within",
+	"?p#   the reach by (k/2)(reach - r)^2 (pair_style nm/cut); its energy is evdwl",
 	"#",
 	"# Protocols:",
 	"?g#   damped  fix nve on the free atoms, fix viscous gamma, the @G moved up at",
@@ -391,7 +444,7 @@ static const char *const deck_common[] = {
 	"                file damped.txt screen no title &",
 	"                \"# md_step time d eps F @E n_contact "
 	"residual ke\"",
-	"dump            sheet all custom ${dump_every} damped.dump id type x y z",
+	"dump            sheet @A custom ${dump_every} damped.dump id type x y z",
 	"dump_modify     sheet sort id format float %.17g",
 	"thermo          ${md_per_step}",
 	"run             ${md_steps}",
@@ -424,7 +477,7 @@ static const char *const deck_common[] = {
 	"$(v_n_contact:%.0f) $(v_residual:%.10g) "
 	"$(step-v_it0:%.0f) $(v_conv:%.0f)\" append fire.txt screen no",
 	"if \"$(v_kk%v_dump_steps) == 0 || ${k} == ${load_steps}\" then &",
-	"   \"write_dump all custom snapshots/step_${kname}.dump id type x y z modify sort id "
+	"   \"write_dump @A custom snapshots/step_${kname}.dump id type x y z modify sort id "
 	"format float %.17g\"",
 	"next            k",
 	"jump            SELF fire_step",
@@ -528,8 +581,14 @@ int dc_lammps_write_deck(const char *path, const struct dc_params *p,
 	const struct dc_term_src src = { s, ring, p, NULL, 0.0 };
 	c.nt = dc_terms_bind(&src, c.t);
 	memset(c.on, 0, sizeof c.on);
-	for (int k = 0; k < c.nt; k++)
+	for (int k = 0; k < DC_NTERMS; k++)
+		c.ops[k] = dc_term_registry[k];
+	c.extra_atoms = 0;
+	for (int k = 0; k < c.nt; k++) {
 		c.on[c.t[k].slot] = 1;
+		c.ops[c.t[k].slot] = c.t[k].ops;
+		c.extra_atoms |= c.t[k].ops->lammps_atoms != NULL;
+	}
 	return dc_atomic_write(path, write_deck, &c, err);
 }
 
@@ -551,6 +610,16 @@ int dc_lammps_export(const char *dir, const struct dc_setup *su,
 	}
 	if (!oo.data_name || !*oo.data_name)
 		oo.data_name = dc_lammps_data_file;
+	if (p->ring_model == DC_RING_PARTICLES &&
+	    (ring->law != DC_CONTACT_HOOKE || ring->ramp > 0.0)) {
+		snprintf(err, DC_ERRLEN, "export-lammps writes the ring's particles (ring_model = "
+		         "particles) as pair_style nm/cut, Hooke's law without a ramp: contact_law "
+		         "= %s, contact_ramp = %g mm (auto for protocol = damped) has no such pair "
+		         "style; export with contact_law = hooke and --protocol fire (no ramp; "
+		         "its deck also runs -var protocol damped), or ring_model = torus",
+		         ring->law == DC_CONTACT_HOOKE ? "hooke" : "hertz", ring->ramp);
+		return DC_EINVAL;
+	}
 	o = &oo;
 	int rc = dc_lammps_derive(p, s, ring, o, &dv, err);
 	if (rc != DC_OK)
@@ -559,7 +628,15 @@ int dc_lammps_export(const char *dir, const struct dc_setup *su,
 		snprintf(err, DC_ERRLEN, "directory name too long: %.300s", dir);
 		return DC_EINVAL;
 	}
-	rc = dc_lammps_write_data(path, &su->support, su->x, dv.mass, dv.box, err);
+	/* the fixed atoms of a term (the ring's particles) */
+	const struct dc_term_src src = { s, ring, p, NULL, 0.0 };
+	struct dc_term t[DC_NTERMS];
+	const struct dc_term *extra = NULL;
+	const int nt = dc_terms_bind(&src, t);
+	for (int k = 0; k < nt; k++)
+		if (t[k].ops->lammps_atoms)
+			extra = &t[k];
+	rc = write_data_atoms(path, &su->support, su->x, dv.mass, dv.box, extra, err);
 	if (rc != DC_OK)
 		return rc;
 	snprintf(path, sizeof path, "%s/%s", dir, dc_lammps_deck_file);

@@ -121,6 +121,19 @@ static double indenter_k_auto(const struct dc_params *p) { return 100.0 * p->E; 
 
 static int indenting(const struct dc_params *p) { return p->support == DC_SUPPORT_INDENT; }
 
+/* A twentieth of the reach: a sheet particle pressed onto the ring between
+ * two of its particles touches them (spacing a) a^2/(8 reach) = reach/3200
+ * deeper than over one (2e-4 mm on the default experiment, against the
+ * sheet's thickness 0.075 mm), and it touches one alone while its
+ * penetration is below a^2/(2 reach) = reach/800 (docs/model.md, "The ring
+ * as particles"). */
+static double ring_spacing_auto(const struct dc_params *p)
+{
+	return (p->ring_lip + p->contact_radius) / 20.0;
+}
+
+static int ring_particles(const struct dc_params *p) { return p->ring_model == DC_RING_PARTICLES; }
+
 static const struct dc_derivation derivations[] = {
 	{ DC_ROW_q0, "10 h", READS(DC_ROW_h), DC_DERIVE_SIZES, q0_auto, NULL },
 	{ DC_ROW_cone_touch, "h/4", READS(DC_ROW_h), DC_DERIVE_SIZES, cone_touch_auto, NULL },
@@ -133,6 +146,9 @@ static const struct dc_derivation derivations[] = {
 	  DC_DERIVE_LAST, contact_k_auto, NULL },
 	{ DC_ROW_contact_ramp, "1e-5 h damped, 0 (none) quasistatic", READS(DC_ROW_h),
 	  DC_DERIVE_LAST, contact_ramp_auto, damped_hooke },
+	{ DC_ROW_ring_spacing, "reach/20 for ring_model = particles (none otherwise)",
+	  READS(DC_ROW_ring_lip, DC_ROW_contact_radius, DC_ROW_ring_model), DC_DERIVE_LAST,
+	  ring_spacing_auto, ring_particles },
 	{ DC_ROW_max_step, "q0", READS(DC_ROW_q0), DC_DERIVE_LAST, max_step_auto, NULL },
 	{ DC_ROW_indenter_k, "100 E for support = indent (none otherwise)",
 	  READS(DC_ROW_E, DC_ROW_support), DC_DERIVE_LAST, indenter_k_auto, indenting },
@@ -159,6 +175,8 @@ const char *dc_params_derived_when(int i)
 		return "self_contact = on";
 	if (d && d->applies == indenting)
 		return "support = indent";
+	if (d && d->applies == ring_particles)
+		return "ring_model = particles";
 	return "protocol = damped";
 }
 

@@ -16,6 +16,7 @@
 #include "params/derive.h"
 
 static const char *const law_names[] = { "hooke", "hertz", NULL };
+static const char *const ring_model_names[] = { "torus", "particles", NULL };
 static const char *const solver_names[] = { "newton", "fire", NULL };
 static const char *const on_fail_names[] = { "continue", "stop", NULL };
 static const char *const support_names[] = { "clamp", "pin", "indent", NULL };
@@ -26,6 +27,7 @@ static const char *const off_on_names[] = { "off", "on", NULL };
 
 /* Enum names must sit at the index of their value. */
 _Static_assert(DC_CONTACT_HOOKE == 0 && DC_CONTACT_HERTZ == 1, "law_names order");
+_Static_assert(DC_RING_TORUS == 0 && DC_RING_PARTICLES == 1, "ring_model_names order");
 _Static_assert(DC_SOLVER_NEWTON == 0 && DC_SOLVER_FIRE == 1, "solver_names order");
 _Static_assert(DC_ON_FAIL_CONTINUE == 0 && DC_ON_FAIL_STOP == 1, "on_fail_names order");
 _Static_assert(DC_SUPPORT_CLAMP == 0 && DC_SUPPORT_PIN == 1 && DC_SUPPORT_INDENT == 2,
@@ -802,7 +804,7 @@ int dc_params_fingerprinted(int i)
 static const char *const late_keys[] = { "support", "self_contact", "self_radius", "indenter_radius",
                                          "indenter_k", "cont_ds", "cont_ds_max", "cont_ds_min",
                                          "cont_fold_tol", "cont_unstable_extent", "cont_points",
-                                         NULL };
+                                         "ring_model", "ring_spacing", NULL };
 
 static int late_key(const char *key)
 {

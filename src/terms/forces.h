@@ -103,6 +103,17 @@ double dc_ring_single(const struct dc_ring *r, const double p[3], double fp[3]);
 void dc_ring_hessian(const struct dc_ring *r, int n, const double *x,
                      struct dc_hess *H, int nthreads);
 
+/* ---- the ring as particles (terms/ring_particles.c) --------------------- */
+/* The number of particles of spacing `spacing` [mm] on r's centre-line
+ * (ceil(2 pi R_t / spacing), at least 3; 0 for spacing <= 0), and the
+ * position of particle j of m. */
+int dc_ring_particles_count(const struct dc_ring *r, double spacing);
+void dc_ring_particle_pos(const struct dc_ring *r, int m, int j, double c[3]);
+/* One sheet particle against the m particles: returns its contact energy,
+ * adds -dE/dp into fp. */
+double dc_ring_particles_single(const struct dc_ring *r, int m, const double p[3],
+                                double fp[3]);
+
 /* Keeping particles on the lip while they slide over it.  A particle in
  * contact carries a penetration of order 1e-4 mm on the default experiment
  * (contact_k = 3000 N/mm) while it slides over the lip by 0.01-0.1 mm in a

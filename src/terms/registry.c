@@ -24,6 +24,10 @@ int dc_terms_bind(const struct dc_term_src *src, struct dc_term *t)
 	for (int k = 0; k < DC_NTERMS; k++) {
 		const struct dc_term_ops *o = dc_term_registry[k];
 		const void *data = o->bind(src);
+		while (!data && o->alt) {
+			o = o->alt;
+			data = o->bind(src);
+		}
 		if (!data)
 			continue;
 		t[nt] = (struct dc_term){ o, data, k, { 0 } };

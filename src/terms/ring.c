@@ -163,8 +163,11 @@ void dc_ring_hessian(const struct dc_ring *r, int n, const double *x,
 
 /* ---- the term (terms/term.h) -------------------------------------------- */
 
+/* Off where the ring is made of particles (ring_particles.c: its alt). */
 static const void *contact_bind(const struct dc_term_src *src)
 {
+	if (src->params && src->params->ring_model == DC_RING_PARTICLES)
+		return NULL;
 	return src->ring;
 }
 
@@ -366,7 +369,7 @@ static void contact_lammps(const void *data, enum dc_term_lammps_part part, FILE
 }
 
 static const char *const contact_keys[] = { "R_r", "ring_lip", "contact_radius", "contact_k",
-	                                    "contact_law", "contact_ramp", NULL };
+	                                    "contact_law", "contact_ramp", "ring_model", NULL };
 
 const struct dc_term_ops dc_term_contact = {
 	.name = "contact",
@@ -386,4 +389,5 @@ const struct dc_term_ops dc_term_contact = {
 	.follow = contact_follow,
 	.lammps_energy = "f_ring",
 	.lammps = contact_lammps,
+	.alt = &dc_term_ring_particles,
 };

@@ -144,6 +144,14 @@ struct dc_term_ops {
 	/* Writes its lines of each part of the LAMMPS deck (NULL: none; the
 	 * deck's writer checks the stream). */
 	void (*lammps)(const void *data, enum dc_term_lammps_part part, FILE *f);
+	/* Optional (NULL: none): the fixed atoms the term adds to the LAMMPS
+	 * data file (type 3: the ring's particles); returns their number and
+	 * sets c to the position of atom j [mm] where 0 <= j < that number. */
+	int (*lammps_atoms)(const void *data, int j, double c[3]);
+	/* Optional (NULL: none): another implementation of the same slot (its
+	 * name, columns, legend and log name), bound where this one's bind
+	 * says off (the ring's particles beside its torus; dc_terms_bind). */
+	const struct dc_term_ops *alt;
 };
 
 /* A term bound to a set-up: what the model's list holds. */
@@ -158,6 +166,11 @@ struct dc_term {
 #define DC_TERM_DECL_(name, title) extern const struct dc_term_ops dc_term_##name;
 DC_TERMS(DC_TERM_DECL_)
 #undef DC_TERM_DECL_
+
+/* The alternatives of a slot (dc_term_ops.alt), not in DC_TERMS: the
+ * ring's particles (terms/ring_particles.c), the contact slot's where
+ * ring_model = particles. */
+extern const struct dc_term_ops dc_term_ring_particles;
 
 /* The registered terms, in DC_TERMS order (terms/registry.c). */
 extern const struct dc_term_ops *const dc_term_registry[DC_NTERMS];

@@ -35,6 +35,7 @@
  * Skipped (cmocka skip) only when lmp is not on the PATH.  About 9 lmp
  * processes; their start-up (seconds on a loaded machine) is most of the
  * time. */
+#include <float.h>
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -457,7 +458,7 @@ static int last_row(const char *path, double *v, int ncol)
  * 0: none) and support `support` (for indent: R_c = 0 and an indenter of
  * radius R_ind, 0: the point) into dir. */
 static struct dc_experiment *export_small(const char *dir, int law, double ramp, int support,
-                                          double R_ind, struct dc_params *p)
+                                          double R_ind, int ring_model, struct dc_params *p)
 {
 	char err[DC_ERRLEN] = "";
 	dc_params_defaults(p);
@@ -474,6 +475,7 @@ static struct dc_experiment *export_small(const char *dir, int law, double ramp,
 	p->contact_k = 0;      /* auto, for the law */
 	p->contact_ramp = ramp;
 	p->support = support;
+	p->ring_model = ring_model;
 	if (support == DC_SUPPORT_INDENT) {
 		p->R_c = 0;
 		p->indenter_radius = R_ind;
@@ -515,7 +517,19 @@ static void check_fire(const char *dir, const struct dc_experiment *ex, const ch
 	const double Eb = dc_bend_compute(&s->trip, fr.x, f);
 	int nc;
 	double pen;
-	const double Ec = dc_ring_compute(ring, n, fr.x, f, &nc, &pen);
+	/* the ring's term (the torus, or its particles: ring_model) */
+	double Ec = 0.0;
+	{
+		const struct dc_term_src src = { s, ring, p, NULL, 0.0 };
+		struct dc_term t[DC_NTERMS];
+		const int nt = dc_terms_bind(&src, t);
+		struct dc_term_contact tc = { 0, 0.0 };
+		for (int k = 0; k < nt; k++)
+			if (t[k].slot == DC_TERM_contact)
+				Ec = t[k].ops->range(t[k].data, 0, n, fr.x, f, &tc);
+		nc = tc.n_contact;
+		pen = tc.max_pen;
+	}
 	double F = 0, d = 0;
 	for (int i = 0; i < n; i++)
 		if (sup->fixed[i]) {
@@ -568,7 +582,32 @@ static void check_fire(const char *dir, const struct dc_experiment *ex, const ch
 	assert_true(rel(F, row[3]) < TOL);
 	assert_true(rel(Es, row[4]) < TOL);
 	assert_true(rel(Eb, row[5]) < TOL);
-	assert_true(rel(Ec, row[6]) < TOL);
+	/* The ring's particles: nm/cut evaluates each pair's (k/2)(reach - r)^2
+	 * as E0 ((r/r0)^2 - 2 r/r0) minus its shift -E0, E0 = k reach^2/2: terms
+	 * of size 2 E0 that cancel to the pair's energy, each of its ~8
+	 * operations rounded to DBL_EPSILON/2 of 2 E0, so LAMMPS's sum is within
+	 * 8 DBL_EPSILON E0 per pair of the exact one (5e-9 relative here, where
+	 * E_c is 2e-7 E0 a pair): the bound where it exceeds TOL. */
+	double ec_round = 0.0;
+	if (p->ring_model == DC_RING_PARTICLES) {
+		const int m = dc_ring_particles_count(ring, p->ring_spacing);
+		long pairs = 0;
+		for (int i = 0; i < n; i++)
+			for (int j = 0; j < m; j++) {
+				double c[3];
+				dc_ring_particle_pos(ring, m, j, c);
+				const double dx = fr.x[3 * i] - c[0], dy = fr.x[3 * i + 1] - c[1],
+				             dz = fr.x[3 * i + 2] - c[2];
+				pairs += sqrt(dx * dx + dy * dy + dz * dz) < ring->reach;
+			}
+		const double E0 = 0.5 * ring->k * ring->reach * ring->reach;
+		ec_round = 8.0 * DBL_EPSILON * E0 * (double)pairs;
+		print_message("  the ring's %d particles: %ld pairs in contact, |E_c - LAMMPS| "
+		              "%.3g mJ against the round-off bound %.3g mJ\n", m, pairs,
+		              fabs(Ec - row[6]), ec_round);
+		assert_true(pairs > 0);
+	}
+	assert_true(rel(Ec, row[6]) < TOL || fabs(Ec - row[6]) <= ec_round);
 	free(f);
 	dc_dump_frame_free(&fr);
 }
@@ -587,23 +626,31 @@ static void test_exported_deck_runs(void **state)
 	 * hertz-pin: the Hertz law with support = pin; indent-point and
 	 * indent-sphere: support = indent (no atom held), the point indenter
 	 * and a sphere of radius 2 mm (fix indent) */
-	enum { NCASE = 6 };
+	/* hooke-particles: the ring as particles (ring_model = particles, pair_style
+	 * nm/cut in the deck), damped and fire */
+	enum { NCASE = 7 };
 	static const int laws[NCASE] = { DC_CONTACT_HERTZ, DC_CONTACT_HOOKE, DC_CONTACT_HOOKE,
-	                                 DC_CONTACT_HERTZ, DC_CONTACT_HERTZ, DC_CONTACT_HERTZ };
-	static const double ramps[NCASE] = { 0.0, 0.0, 3e-5, 0.0, 0.0, 0.0 };
+	                                 DC_CONTACT_HERTZ, DC_CONTACT_HERTZ, DC_CONTACT_HERTZ,
+	                                 DC_CONTACT_HOOKE };
+	static const double ramps[NCASE] = { 0.0, 0.0, 3e-5, 0.0, 0.0, 0.0, 0.0 };
 	static const int supports[NCASE] = { DC_SUPPORT_CLAMP, DC_SUPPORT_CLAMP, DC_SUPPORT_CLAMP,
-	                                     DC_SUPPORT_PIN, DC_SUPPORT_INDENT, DC_SUPPORT_INDENT };
-	static const double R_ind[NCASE] = { 0, 0, 0, 0, 0.0, 2.0 };
+	                                     DC_SUPPORT_PIN, DC_SUPPORT_INDENT, DC_SUPPORT_INDENT,
+	                                     DC_SUPPORT_CLAMP };
+	static const double R_ind[NCASE] = { 0, 0, 0, 0, 0.0, 2.0, 0 };
+	static const int models[NCASE] = { DC_RING_TORUS, DC_RING_TORUS, DC_RING_TORUS,
+	                                   DC_RING_TORUS, DC_RING_TORUS, DC_RING_TORUS,
+	                                   DC_RING_PARTICLES };
 	static const char *const law_name[NCASE] = { "hertz", "hooke", "hooke-ramp", "hertz-pin",
-	                                             "indent-point", "indent-sphere" };
+	                                             "indent-point", "indent-sphere",
+	                                             "hooke-particles" };
 
 	for (int l = 0; l < NCASE; l++) {
 		snprintf(sub, sizeof sub, "%.400s/%.16s", dir, law_name[l]);
 		if (dc_io_mkdir(sub, err) != DC_OK)
 			fail_msg("%s", err);
 		struct dc_experiment *ex = export_small(sub, laws[l], ramps[l], supports[l], R_ind[l],
-		                                        &p);
-		if (l == 0 || l == 4) {
+		                                        models[l], &p);
+		if (l == 0 || l == 4 || l == 6) {
 			/* damped: a few hundred MD steps; the table and the dump */
 			run_lmp(sub, "", "in.dcone", "-var md_steps 400 -var md_per_step 100");
 			/* damped.txt: md_step time d eps F, the terms' energies,
