@@ -136,10 +136,36 @@ static int bad_opt(char *err, const char *name, double v, const char *rule)
 	return DC_EINVAL;
 }
 
+/* What the model has that no deck holds: refused before anything is
+ * written. */
+static int refuse_model(const struct dc_params *p, const struct dc_ring *ring, char *err)
+{
+	if (p->self_contact) {
+		snprintf(err, DC_ERRLEN, "export-lammps has no deck for self_contact = on (the "
+		         "self-contact's exclusions by rest distance are no LAMMPS pair style): "
+		         "export with self_contact = off");
+		return DC_EINVAL;
+	}
+	if (p->ring_model == DC_RING_PARTICLES &&
+	    (ring->law != DC_CONTACT_HOOKE || ring->ramp > 0.0)) {
+		snprintf(err, DC_ERRLEN, "export-lammps writes the ring's particles (ring_model = "
+		         "particles) as pair_style nm/cut, Hooke's law without a ramp: contact_law "
+		         "= %s, contact_ramp = %g mm (auto for protocol = damped) has no such pair "
+		         "style; export with contact_law = hooke and --protocol fire (no ramp; "
+		         "its deck also runs -var protocol damped), or ring_model = torus",
+		         ring->law == DC_CONTACT_HOOKE ? "hooke" : "hertz", ring->ramp);
+		return DC_EINVAL;
+	}
+	return DC_OK;
+}
+
 int dc_lammps_derive(const struct dc_params *p, const struct dc_sheet *s,
                      const struct dc_ring *ring, const struct dc_lammps_opts *o,
                      struct dc_lammps_derived *dv, char *err)
 {
+	int rc = refuse_model(p, ring, err);
+	if (rc != DC_OK)
+		return rc;
 	if (o->protocol != DC_LAMMPS_DAMPED && o->protocol != DC_LAMMPS_FIRE) {
 		snprintf(err, DC_ERRLEN, "protocol = %d must be damped or fire", o->protocol);
 		return DC_EINVAL;
@@ -156,7 +182,7 @@ int dc_lammps_derive(const struct dc_params *p, const struct dc_sheet *s,
 	/* the deck holds the damped protocol whatever p's: its values, derived
 	 * here when p's protocol left them auto */
 	struct dc_params pd = *p;
-	int rc = dc_params_resolve_damped(&pd, NULL, err);
+	rc = dc_params_resolve_damped(&pd, NULL, err);
 	if (rc != DC_OK)
 		return rc;
 	p = &pd;
@@ -602,24 +628,8 @@ int dc_lammps_export(const char *dir, const struct dc_setup *su,
 	struct dc_lammps_derived dv;
 	char path[4096];
 
-	if (p->self_contact) {
-		snprintf(err, DC_ERRLEN, "export-lammps has no deck for self_contact = on (the "
-		         "self-contact's exclusions by rest distance are no LAMMPS pair style): "
-		         "export with self_contact = off");
-		return DC_EINVAL;
-	}
 	if (!oo.data_name || !*oo.data_name)
 		oo.data_name = dc_lammps_data_file;
-	if (p->ring_model == DC_RING_PARTICLES &&
-	    (ring->law != DC_CONTACT_HOOKE || ring->ramp > 0.0)) {
-		snprintf(err, DC_ERRLEN, "export-lammps writes the ring's particles (ring_model = "
-		         "particles) as pair_style nm/cut, Hooke's law without a ramp: contact_law "
-		         "= %s, contact_ramp = %g mm (auto for protocol = damped) has no such pair "
-		         "style; export with contact_law = hooke and --protocol fire (no ramp; "
-		         "its deck also runs -var protocol damped), or ring_model = torus",
-		         ring->law == DC_CONTACT_HOOKE ? "hooke" : "hertz", ring->ramp);
-		return DC_EINVAL;
-	}
 	o = &oo;
 	int rc = dc_lammps_derive(p, s, ring, o, &dv, err);
 	if (rc != DC_OK)

@@ -7,7 +7,9 @@
 # usage error (exit 2); 'dcone run -c RUN/case.ini' with another eps_max or h
 # derives the auto values anew (case.ini records them as auto), for the
 # quasi-static and the damped protocol; a run directory whose case.ini holds
-# the resolved values (as dcone wrote it before) still resumes.
+# the resolved values (as dcone wrote it before) still resumes;
+# export-lammps refuses self_contact = on and the particle ring with Hertz's
+# law with exit 2 and writes nothing.
 # Run by ctest with DCONE_BIN set; by hand:
 #   DCONE_BIN=build/dcone bash tests/cli/test_messages.sh
 set -euo pipefail
@@ -95,6 +97,19 @@ cp "$tmp/auto.ini" a/case.ini
 run --resume -o a
 check "resume with the case.ini of auto values: exit 0 ($err)" [ "$status" -eq 0 ]
 check "... finds the run complete: $out" grep -q 'is complete: nothing to resume' "$tmp/out"
+
+# ---- export-lammps refuses what no deck holds, before writing anything ------
+# (self-contact; the particle ring with a contact law nm/cut cannot hold)
+for bad in "self_contact=on|self_contact" "ring_model=particles contact_law=hertz|contact_law = hertz"; do
+	keys=${bad%%|*} blamed=${bad#*|}
+	status=0
+	# shellcheck disable=SC2086
+	"$DCONE_BIN" export-lammps "${tiny[@]:0:4}" $keys -o deck_refused >"$tmp/out" 2>"$tmp/err" || status=$?
+	err=$(<"$tmp/err")
+	check "export-lammps $keys: exit 2 (got $status)" [ "$status" -eq 2 ]
+	check "export-lammps $keys: the message names $blamed: $err" grep -qF "$blamed" "$tmp/err"
+	check "export-lammps $keys: nothing written" [ ! -e deck_refused ]
+done
 
 if [ "$failures" -ne 0 ]; then
 	echo "test_messages: $failures of $checks checks failed" >&2
